@@ -1,0 +1,781 @@
+//! The design file: the platform, the payloads, the pose range, a fixed compensator to evaluate,
+//! the search bounds and the moves of the dynamic check. Every key is documented in
+//! `designs/README.md`; unknown keys are rejected and every value is checked for physical sense.
+//!
+//! Raw (`Raw*`) structs mirror the TOML with spans; [`Design`] is the validated, SI form.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::error::{Error, InputError};
+use crate::model::{Link, PoseGrid, Spring};
+use crate::tomlfile::{Checker, TomlSource};
+
+/// Pose grids larger than this are refused up front.
+pub const MAX_POSES: usize = 100_000;
+
+type S<T> = Spanned<T>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDesign {
+    name: Option<String>,
+    description: Option<String>,
+    catalog: Option<S<String>>,
+    gravity_m_per_s2: Option<S<f64>>,
+    link: RawLink,
+    motor: RawMotor,
+    payload: Vec<RawPayload>,
+    poses: RawPoses,
+    compensator: RawCompensator,
+    search: RawSearch,
+    #[serde(default, rename = "move")]
+    moves: Vec<RawMove>,
+    simulation: Option<RawSimulation>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLink {
+    length_m: S<f64>,
+    flexural_rigidity_n_m2: S<f64>,
+    mass_kg: S<f64>,
+    inertial_mass_base_kg: S<f64>,
+    inertial_mass_tip_kg: S<f64>,
+    gravitational_mass_base_kg: S<f64>,
+    gravitational_mass_tip_kg: S<f64>,
+    masses_identified_at_l1_m: S<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMotor {
+    gear_ratio: S<f64>,
+    torque_constant_n_m_per_a: S<f64>,
+    inertia_kg_m2: S<f64>,
+    viscous_friction_n_m_s_per_rad: S<f64>,
+    static_friction_n_m: S<f64>,
+    peak_torque_n_m: S<f64>,
+    continuous_torque_n_m: S<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPayload {
+    mass_kg: S<f64>,
+    #[serde(default)]
+    tuned: bool,
+    weight: Option<S<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPoses {
+    from_deg: S<f64>,
+    to_deg: S<f64>,
+    step_deg: S<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCompensator {
+    stiffness_total_n_per_m: Option<S<f64>>,
+    vendor: Option<String>,
+    part_number: Option<S<String>>,
+    springs_per_side: Option<S<i64>>,
+    sides: Option<S<i64>>,
+    l1_m: S<f64>,
+    l_s_m: S<f64>,
+    pre_extension_m: Option<S<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSearch {
+    l1_min_m: S<f64>,
+    l1_max_m: S<f64>,
+    l_s_min_m: S<f64>,
+    l_s_max_m: S<f64>,
+    springs_per_side_min: S<i64>,
+    springs_per_side_max: S<i64>,
+    sides: S<i64>,
+    rod_height_limit_m: S<f64>,
+    hardware_allowance_m: S<f64>,
+    slack_margin_m: Option<S<f64>>,
+    objective: Option<S<String>>,
+    top: Option<S<i64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMove {
+    from_deg: S<f64>,
+    to_deg: S<f64>,
+    profile: Option<S<String>>,
+    duration_s: Option<S<f64>>,
+    hold_s: Option<S<f64>>,
+    max_velocity_deg_per_s: Option<S<f64>>,
+    max_acceleration_deg_per_s2: Option<S<f64>>,
+    max_jerk_deg_per_s3: Option<S<f64>>,
+    max_snap_deg_per_s4: Option<S<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSimulation {
+    relative_tolerance: Option<S<f64>>,
+    absolute_tolerance: Option<S<f64>>,
+    output_step_s: Option<S<f64>>,
+}
+
+/// The harmonic-drive motor, all referred to the gearbox output (MODEL.md, motor subsystem).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motor {
+    pub gear_ratio: f64,
+    pub torque_constant: f64,
+    /// J (kg·m²).
+    pub inertia: f64,
+    /// ν (N·m·s/rad).
+    pub viscous_friction: f64,
+    /// Static/Coulomb friction (N·m).
+    pub static_friction: f64,
+    pub peak_torque: f64,
+    pub continuous_torque: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Payload {
+    pub mass: f64,
+    /// The payload the compensator is tuned for.
+    pub tuned: bool,
+    /// Weight in the search objective (default 1 for the tuned payload, 0 for the others).
+    pub weight: f64,
+}
+
+/// The pose range, in degrees as the user gave it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Poses {
+    pub from_deg: f64,
+    pub to_deg: f64,
+    pub step_deg: f64,
+}
+
+impl Poses {
+    pub fn grid(&self) -> PoseGrid {
+        PoseGrid::from_degrees(self.from_deg, self.to_deg, self.step_deg)
+    }
+}
+
+/// How the fixed compensator's stiffness is given.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StiffnessSpec {
+    /// A total stiffness (N/m), ideal spring without initial tension.
+    Total(f64),
+    /// A catalog part: K = sides × springs per side × its rate.
+    Part {
+        vendor: Option<String>,
+        part_number: String,
+        springs_per_side: usize,
+        sides: usize,
+    },
+}
+
+/// The compensator of the design file, evaluated by `evaluate` and `simulate`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FixedCompensator {
+    pub stiffness: StiffnessSpec,
+    pub l1: f64,
+    pub l_s: f64,
+    pub pre_extension: f64,
+}
+
+impl FixedCompensator {
+    /// The spring as the model sees it, once the stiffness is known.
+    pub fn spring(&self, stiffness_total: f64) -> Spring {
+        Spring {
+            stiffness: stiffness_total,
+            l1: self.l1,
+            l_s: self.l_s,
+            pre_extension: self.pre_extension,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Objective {
+    /// Worst weighted |Γcoup| over poses × payloads.
+    Max,
+    /// RMS of the weighted Γcoup over poses × payloads.
+    Rms,
+}
+
+/// Bounds of the design search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchBounds {
+    pub l1: (f64, f64),
+    pub l_s: (f64, f64),
+    pub springs_per_side: (usize, usize),
+    pub sides: usize,
+    pub rod_height_limit: f64,
+    pub hardware_allowance: f64,
+    pub slack_margin: f64,
+    pub objective: Objective,
+    pub top: usize,
+}
+
+/// The motion profile of a move.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Profile {
+    /// Degree-7 rest-to-rest polynomial (zero velocity, acceleration and jerk at both ends).
+    Poly7 { duration: f64 },
+    /// Quintic (zero velocity and acceleration at both ends).
+    Quintic { duration: f64 },
+    /// Snap-limited fourth-order profile (Lambrechts et al. 2005); bounds in rad/s^k.
+    SnapLimited {
+        velocity: f64,
+        acceleration: f64,
+        jerk: f64,
+        snap: f64,
+    },
+}
+
+/// One motor move of the dynamic check (angles in rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Move {
+    pub from: f64,
+    pub to: f64,
+    pub profile: Profile,
+    /// Time at rest after the move (s).
+    pub hold: f64,
+}
+
+/// Integrator settings of the dynamic check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationSettings {
+    pub relative_tolerance: f64,
+    pub absolute_tolerance: f64,
+    /// Step of the output time grid (s).
+    pub output_step: f64,
+}
+
+impl Default for SimulationSettings {
+    fn default() -> Self {
+        SimulationSettings {
+            relative_tolerance: 1e-9,
+            absolute_tolerance: 1e-11,
+            output_step: 0.01,
+        }
+    }
+}
+
+/// A validated design file, SI units inside.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    pub name: String,
+    pub description: String,
+    pub path: PathBuf,
+    /// The catalog named by the file, resolved against the file's folder.
+    pub catalog: Option<PathBuf>,
+    pub gravity: f64,
+    pub link: Link,
+    pub motor: Motor,
+    pub payloads: Vec<Payload>,
+    pub poses: Poses,
+    pub compensator: FixedCompensator,
+    pub search: SearchBounds,
+    pub moves: Vec<Move>,
+    pub simulation: SimulationSettings,
+}
+
+impl Design {
+    /// Read and validate a design file.
+    pub fn load(path: &Path) -> Result<Design, Error> {
+        let src = TomlSource::read(path)?;
+        Design::from_source(&src)
+    }
+
+    pub fn from_source(src: &TomlSource) -> Result<Design, Error> {
+        let raw: RawDesign = src.parse()?;
+        Ok(validate(src, raw)?)
+    }
+
+    /// The tuned payload (there is exactly one).
+    pub fn tuned_payload(&self) -> &Payload {
+        self.payloads
+            .iter()
+            .find(|p| p.tuned)
+            .expect("validated: one tuned payload")
+    }
+
+    /// Is l1 far from where the lumped masses were identified? (MODEL.md: say so.)
+    pub fn outside_identified_model(&self, l1: f64) -> bool {
+        (l1 - self.link.l1_ref).abs() > 0.25 * self.link.length
+    }
+}
+
+fn validate(src: &TomlSource, raw: RawDesign) -> Result<Design, InputError> {
+    let c = Checker { src };
+    let name = raw.name.unwrap_or_else(|| {
+        src.path
+            .file_stem()
+            .map_or("design".into(), |s| s.to_string_lossy().into_owned())
+    });
+    if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
+        return Err(src.error("name", "must be a plain name usable as a folder name"));
+    }
+    let gravity = match &raw.gravity_m_per_s2 {
+        Some(g) => c.positive("gravity_m_per_s2", g)?,
+        None => 9.81,
+    };
+    let catalog = raw.catalog.as_ref().map(|p| {
+        let dir = src.path.parent().unwrap_or(Path::new("."));
+        dir.join(p.get_ref())
+    });
+
+    let l = &raw.link;
+    let length = c.positive("link.length_m", &l.length_m)?;
+    let link = Link {
+        length,
+        flexural_rigidity: c.positive("link.flexural_rigidity_n_m2", &l.flexural_rigidity_n_m2)?,
+        mass: c.positive("link.mass_kg", &l.mass_kg)?,
+        m_la1: c.positive("link.inertial_mass_base_kg", &l.inertial_mass_base_kg)?,
+        m_la2: c.positive("link.inertial_mass_tip_kg", &l.inertial_mass_tip_kg)?,
+        m_lg1: c.positive(
+            "link.gravitational_mass_base_kg",
+            &l.gravitational_mass_base_kg,
+        )?,
+        m_lg2: c.positive(
+            "link.gravitational_mass_tip_kg",
+            &l.gravitational_mass_tip_kg,
+        )?,
+        l1_ref: c.positive(
+            "link.masses_identified_at_l1_m",
+            &l.masses_identified_at_l1_m,
+        )?,
+    };
+    if link.l1_ref >= length {
+        return Err(src.error_at(
+            "link.masses_identified_at_l1_m",
+            &l.masses_identified_at_l1_m,
+            format!("must be < link.length_m = {length} m"),
+        ));
+    }
+
+    let m = &raw.motor;
+    let motor = Motor {
+        gear_ratio: c.positive("motor.gear_ratio", &m.gear_ratio)?,
+        torque_constant: c.positive(
+            "motor.torque_constant_n_m_per_a",
+            &m.torque_constant_n_m_per_a,
+        )?,
+        inertia: c.positive("motor.inertia_kg_m2", &m.inertia_kg_m2)?,
+        viscous_friction: c.non_negative(
+            "motor.viscous_friction_n_m_s_per_rad",
+            &m.viscous_friction_n_m_s_per_rad,
+        )?,
+        static_friction: c.non_negative("motor.static_friction_n_m", &m.static_friction_n_m)?,
+        peak_torque: c.positive("motor.peak_torque_n_m", &m.peak_torque_n_m)?,
+        continuous_torque: c.positive("motor.continuous_torque_n_m", &m.continuous_torque_n_m)?,
+    };
+    if motor.continuous_torque > motor.peak_torque {
+        return Err(src.error_at(
+            "motor.continuous_torque_n_m",
+            &m.continuous_torque_n_m,
+            "must not exceed motor.peak_torque_n_m",
+        ));
+    }
+
+    let payloads = validate_payloads(src, &c, &raw.payload)?;
+    let poses = validate_poses(src, &c, &raw.poses)?;
+    let compensator = validate_compensator(src, &c, &raw.compensator, length)?;
+    let search = validate_search(src, &c, &raw.search, length)?;
+    let moves = raw
+        .moves
+        .iter()
+        .enumerate()
+        .map(|(i, mv)| validate_move(src, &c, mv, i, &poses))
+        .collect::<Result<Vec<_>, _>>()?;
+    let simulation = validate_simulation(&c, raw.simulation.as_ref())?;
+
+    Ok(Design {
+        name,
+        description: raw.description.unwrap_or_default(),
+        path: src.path.clone(),
+        catalog,
+        gravity,
+        link,
+        motor,
+        payloads,
+        poses,
+        compensator,
+        search,
+        moves,
+        simulation,
+    })
+}
+
+fn validate_payloads(
+    src: &TomlSource,
+    c: &Checker,
+    raw: &[RawPayload],
+) -> Result<Vec<Payload>, InputError> {
+    if raw.is_empty() {
+        return Err(src.error("payload", "at least one [[payload]] is needed"));
+    }
+    let tuned = raw.iter().filter(|p| p.tuned).count();
+    if tuned != 1 {
+        return Err(src.error(
+            "payload",
+            format!("exactly one payload must have `tuned = true` (found {tuned})"),
+        ));
+    }
+    raw.iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let key = |k: &str| format!("payload[{i}].{k}");
+            let weight = match &p.weight {
+                Some(w) => c.non_negative(&key("weight"), w)?,
+                None => f64::from(u8::from(p.tuned)),
+            };
+            Ok(Payload {
+                mass: c.positive(&key("mass_kg"), &p.mass_kg)?,
+                tuned: p.tuned,
+                weight,
+            })
+        })
+        .collect::<Result<Vec<_>, InputError>>()
+        .and_then(|ps| {
+            if ps.iter().all(|p| p.weight == 0.0) {
+                Err(src.error("payload", "every payload weight is 0: nothing to optimise"))
+            } else {
+                Ok(ps)
+            }
+        })
+}
+
+fn validate_poses(src: &TomlSource, c: &Checker, p: &RawPoses) -> Result<Poses, InputError> {
+    let from = c.in_range("poses.from_deg", &p.from_deg, 0.0, 360.0)?;
+    let to = c.in_range("poses.to_deg", &p.to_deg, 0.0, 360.0)?;
+    let step = c.positive("poses.step_deg", &p.step_deg)?;
+    if to < from {
+        return Err(src.error_at(
+            "poses.to_deg",
+            &p.to_deg,
+            format!("the pose range is reversed: to_deg = {to} < from_deg = {from}"),
+        ));
+    }
+    let poses = Poses {
+        from_deg: from,
+        to_deg: to,
+        step_deg: step,
+    };
+    let count = (to - from) / step + 2.0;
+    if count > MAX_POSES as f64 {
+        return Err(src.error_at(
+            "poses.step_deg",
+            &p.step_deg,
+            format!("gives {count:.0} poses, over the limit of {MAX_POSES}"),
+        ));
+    }
+    Ok(poses)
+}
+
+fn validate_compensator(
+    src: &TomlSource,
+    c: &Checker,
+    r: &RawCompensator,
+    length: f64,
+) -> Result<FixedCompensator, InputError> {
+    let l1 = c.positive("compensator.l1_m", &r.l1_m)?;
+    if l1 >= length {
+        return Err(src.error_at(
+            "compensator.l1_m",
+            &r.l1_m,
+            format!("must be < link.length_m = {length} m"),
+        ));
+    }
+    let l_s = c.positive("compensator.l_s_m", &r.l_s_m)?;
+    let pre_extension = match &r.pre_extension_m {
+        Some(e) => c.finite("compensator.pre_extension_m", e)?,
+        None => 0.0,
+    };
+    let stiffness = match (&r.stiffness_total_n_per_m, &r.part_number) {
+        (Some(k), None) => {
+            for (key, v) in [
+                ("springs_per_side", &r.springs_per_side),
+                ("sides", &r.sides),
+            ] {
+                if let Some(v) = v {
+                    return Err(src.error_at(
+                        &format!("compensator.{key}"),
+                        v,
+                        "goes with part_number, not with stiffness_total_n_per_m",
+                    ));
+                }
+            }
+            StiffnessSpec::Total(c.positive("compensator.stiffness_total_n_per_m", k)?)
+        }
+        (None, Some(part)) => StiffnessSpec::Part {
+            vendor: r.vendor.clone(),
+            part_number: part.get_ref().clone(),
+            springs_per_side: match &r.springs_per_side {
+                Some(n) => c.positive_int("compensator.springs_per_side", n)?,
+                None => 1,
+            },
+            sides: match &r.sides {
+                Some(n) => c.positive_int("compensator.sides", n)?,
+                None => 2,
+            },
+        },
+        (Some(k), Some(_)) => {
+            return Err(src.error_at(
+                "compensator.stiffness_total_n_per_m",
+                k,
+                "give either stiffness_total_n_per_m or part_number, not both",
+            ))
+        }
+        (None, None) => {
+            return Err(src.error(
+                "compensator.stiffness_total_n_per_m",
+                "missing: give stiffness_total_n_per_m or part_number",
+            ))
+        }
+    };
+    Ok(FixedCompensator {
+        stiffness,
+        l1,
+        l_s,
+        pre_extension,
+    })
+}
+
+fn validate_search(
+    src: &TomlSource,
+    c: &Checker,
+    r: &RawSearch,
+    length: f64,
+) -> Result<SearchBounds, InputError> {
+    let l1 = (
+        c.positive("search.l1_min_m", &r.l1_min_m)?,
+        c.positive("search.l1_max_m", &r.l1_max_m)?,
+    );
+    if l1.1 < l1.0 {
+        return Err(src.error_at(
+            "search.l1_max_m",
+            &r.l1_max_m,
+            "the l1 range is empty: l1_max_m < l1_min_m",
+        ));
+    }
+    if l1.1 >= length {
+        return Err(src.error_at(
+            "search.l1_max_m",
+            &r.l1_max_m,
+            format!("must be < link.length_m = {length} m"),
+        ));
+    }
+    let l_s = (
+        c.positive("search.l_s_min_m", &r.l_s_min_m)?,
+        c.positive("search.l_s_max_m", &r.l_s_max_m)?,
+    );
+    if l_s.1 < l_s.0 {
+        return Err(src.error_at(
+            "search.l_s_max_m",
+            &r.l_s_max_m,
+            "the l_s range is empty: l_s_max_m < l_s_min_m",
+        ));
+    }
+    let per_side = (
+        c.positive_int("search.springs_per_side_min", &r.springs_per_side_min)?,
+        c.positive_int("search.springs_per_side_max", &r.springs_per_side_max)?,
+    );
+    if per_side.1 < per_side.0 {
+        return Err(src.error_at(
+            "search.springs_per_side_max",
+            &r.springs_per_side_max,
+            "the spring-count range is empty: springs_per_side_max < springs_per_side_min",
+        ));
+    }
+    if per_side.1 > 50 {
+        return Err(src.error_at(
+            "search.springs_per_side_max",
+            &r.springs_per_side_max,
+            "must be ≤ 50",
+        ));
+    }
+    let sides = c.positive_int("search.sides", &r.sides)?;
+    if sides > 8 {
+        return Err(src.error_at("search.sides", &r.sides, "must be ≤ 8"));
+    }
+    let rod_height_limit = c.positive("search.rod_height_limit_m", &r.rod_height_limit_m)?;
+    let hardware_allowance =
+        c.non_negative("search.hardware_allowance_m", &r.hardware_allowance_m)?;
+    if rod_height_limit <= l_s.0 + hardware_allowance {
+        return Err(src.error_at(
+            "search.rod_height_limit_m",
+            &r.rod_height_limit_m,
+            format!(
+                "the rod ({rod_height_limit} m) does not reach above the lowest rope guide plus the \
+                 hardware allowance ({} m): no room for a spring",
+                l_s.0 + hardware_allowance
+            ),
+        ));
+    }
+    let slack_margin = match &r.slack_margin_m {
+        Some(v) => c.non_negative("search.slack_margin_m", v)?,
+        None => 0.005,
+    };
+    let objective = match &r.objective {
+        None => Objective::Max,
+        Some(o) => match o.get_ref().as_str() {
+            "max" => Objective::Max,
+            "rms" => Objective::Rms,
+            other => {
+                return Err(src.error_at(
+                    "search.objective",
+                    o,
+                    format!("must be \"max\" or \"rms\" (got \"{other}\")"),
+                ))
+            }
+        },
+    };
+    let top = match &r.top {
+        Some(t) => c.positive_int("search.top", t)?,
+        None => 20,
+    };
+    Ok(SearchBounds {
+        l1,
+        l_s,
+        springs_per_side: per_side,
+        sides,
+        rod_height_limit,
+        hardware_allowance,
+        slack_margin,
+        objective,
+        top,
+    })
+}
+
+fn validate_move(
+    src: &TomlSource,
+    c: &Checker,
+    r: &RawMove,
+    i: usize,
+    poses: &Poses,
+) -> Result<Move, InputError> {
+    let key = |k: &str| format!("move[{i}].{k}");
+    let from = c.finite(&key("from_deg"), &r.from_deg)?;
+    let to = c.finite(&key("to_deg"), &r.to_deg)?;
+    for (k, v, x) in [("from_deg", &r.from_deg, from), ("to_deg", &r.to_deg, to)] {
+        if x < poses.from_deg || x > poses.to_deg {
+            return Err(src.error_at(
+                &key(k),
+                v,
+                format!(
+                    "{x}° is outside the pose range {}°–{}°",
+                    poses.from_deg, poses.to_deg
+                ),
+            ));
+        }
+    }
+    let hold = match &r.hold_s {
+        Some(h) => c.non_negative(&key("hold_s"), h)?,
+        None => 0.0,
+    };
+    let name = r.profile.as_ref().map_or("poly7", |p| p.get_ref().as_str());
+    let bounds = [
+        ("max_velocity_deg_per_s", &r.max_velocity_deg_per_s),
+        (
+            "max_acceleration_deg_per_s2",
+            &r.max_acceleration_deg_per_s2,
+        ),
+        ("max_jerk_deg_per_s3", &r.max_jerk_deg_per_s3),
+        ("max_snap_deg_per_s4", &r.max_snap_deg_per_s4),
+    ];
+    let profile = match name {
+        "poly7" | "quintic" => {
+            if let Some((k, Some(v))) = bounds.iter().find(|(_, v)| v.is_some()) {
+                return Err(src.error_at(
+                    &key(k),
+                    v,
+                    format!("goes with profile = \"snap_limited\", not \"{name}\""),
+                ));
+            }
+            let duration = match &r.duration_s {
+                Some(d) => c.positive(&key("duration_s"), d)?,
+                None => {
+                    return Err(src.error(
+                        &key("duration_s"),
+                        format!("missing: profile \"{name}\" needs a duration"),
+                    ))
+                }
+            };
+            if name == "poly7" {
+                Profile::Poly7 { duration }
+            } else {
+                Profile::Quintic { duration }
+            }
+        }
+        "snap_limited" => {
+            if let Some(d) = &r.duration_s {
+                return Err(src.error_at(
+                    &key("duration_s"),
+                    d,
+                    "the snap-limited profile takes bounds, not a duration",
+                ));
+            }
+            let mut b = [0.0; 4];
+            for (slot, (k, v)) in b.iter_mut().zip(bounds.iter()) {
+                *slot = match v {
+                    Some(v) => c.positive(&key(k), v)?.to_radians(),
+                    None => {
+                        return Err(src.error(
+                            &key(k),
+                            "missing: the snap-limited profile needs all four bounds",
+                        ))
+                    }
+                };
+            }
+            Profile::SnapLimited {
+                velocity: b[0],
+                acceleration: b[1],
+                jerk: b[2],
+                snap: b[3],
+            }
+        }
+        other => {
+            let v = r.profile.as_ref().expect("a named profile");
+            return Err(src.error_at(
+                &key("profile"),
+                v,
+                format!("must be \"poly7\", \"quintic\" or \"snap_limited\" (got \"{other}\")"),
+            ));
+        }
+    };
+    Ok(Move {
+        from: from.to_radians(),
+        to: to.to_radians(),
+        profile,
+        hold,
+    })
+}
+
+fn validate_simulation(
+    c: &Checker,
+    r: Option<&RawSimulation>,
+) -> Result<SimulationSettings, InputError> {
+    let mut s = SimulationSettings::default();
+    let Some(r) = r else { return Ok(s) };
+    if let Some(v) = &r.relative_tolerance {
+        s.relative_tolerance = c.in_range("simulation.relative_tolerance", v, 1e-14, 1e-2)?;
+    }
+    if let Some(v) = &r.absolute_tolerance {
+        s.absolute_tolerance = c.in_range("simulation.absolute_tolerance", v, 1e-16, 1e-2)?;
+    }
+    if let Some(v) = &r.output_step_s {
+        s.output_step = c.in_range("simulation.output_step_s", v, 1e-5, 10.0)?;
+    }
+    Ok(s)
+}

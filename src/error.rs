@@ -1,0 +1,166 @@
+//! Errors and exit codes.
+//!
+//! Every error the user can cause is an [`Error::Input`]: one first line naming the file, the key
+//! and (when the file is text we parsed) the line and column, then the offending line with a caret.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Process exit codes (documented in the README and `--help`).
+pub mod exit {
+    pub const SUCCESS: i32 = 0;
+    pub const NO_FEASIBLE: i32 = 1;
+    pub const BAD_INPUT: i32 = 2;
+    pub const INTERNAL: i32 = 3;
+}
+
+/// Where in a text file something is.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    pub line: usize,
+    pub column: usize,
+    /// The whole offending line, for the caret display.
+    pub text: String,
+    /// Caret width (at least 1).
+    pub width: usize,
+}
+
+impl Location {
+    /// Line and column (1-based) of a byte span in `src`.
+    pub fn from_span(src: &str, span: std::ops::Range<usize>) -> Location {
+        let start = span.start.min(src.len());
+        let line_start = src[..start].rfind('\n').map_or(0, |i| i + 1);
+        let line_end = src[start..].find('\n').map_or(src.len(), |i| start + i);
+        let line = src[..start].matches('\n').count() + 1;
+        let column = src[line_start..start].chars().count() + 1;
+        let end = span.end.clamp(start, line_end);
+        Location {
+            line,
+            column,
+            text: src[line_start..line_end].trim_end_matches('\r').to_string(),
+            width: src[start..end].chars().count().max(1),
+        }
+    }
+}
+
+/// A bad input: a file (or a command-line flag) and what is wrong with it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputError {
+    /// The file, or `<command line>`.
+    pub file: PathBuf,
+    /// Dotted key (`link.length_m`, `spring[12].rate_n_per_m`, `--top`); may be empty.
+    pub key: String,
+    pub location: Option<Location>,
+    pub message: String,
+}
+
+impl InputError {
+    pub fn new(file: &Path, key: impl Into<String>, message: impl Into<String>) -> InputError {
+        InputError {
+            file: file.to_path_buf(),
+            key: key.into(),
+            location: None,
+            message: message.into(),
+        }
+    }
+
+    pub fn at(mut self, location: Option<Location>) -> InputError {
+        self.location = location;
+        self
+    }
+
+    /// A bad command-line value.
+    pub fn flag(flag: &str, message: impl Into<String>) -> InputError {
+        InputError::new(Path::new("<command line>"), flag, message)
+    }
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some(loc) = &self.location {
+            write!(f, ":{}:{}", loc.line, loc.column)?;
+        }
+        if !self.key.is_empty() {
+            write!(f, ": {}", self.key)?;
+        }
+        write!(f, ": {}", self.message)?;
+        if let Some(loc) = &self.location {
+            let gutter = loc.line.to_string().len();
+            write!(
+                f,
+                "\n{:gutter$} |\n{} | {}\n{:gutter$} | {}{}",
+                "",
+                loc.line,
+                loc.text,
+                "",
+                " ".repeat(loc.column - 1),
+                "^".repeat(loc.width.min(80)),
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// Every failure of a gravcomp command.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("{0}")]
+    Input(Box<InputError>),
+    /// The search ran but found nothing that satisfies the constraints.
+    #[error("{0}")]
+    NoFeasible(String),
+    /// Interrupted by the user (Ctrl-C); earlier results are left intact.
+    #[error("interrupted: {0}")]
+    Interrupted(String),
+    /// A bug or an unexpected numerical failure: not the user's fault.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+impl Error {
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Input(_) => exit::BAD_INPUT,
+            Error::NoFeasible(_) => exit::NO_FEASIBLE,
+            Error::Interrupted(_) => exit::INTERNAL,
+            Error::Internal(_) => exit::INTERNAL,
+        }
+    }
+
+    /// An I/O failure on a file the user named (unreadable input, unwritable output).
+    pub fn io(path: &Path, what: &str, err: &std::io::Error) -> Error {
+        InputError::new(path, "", format!("cannot {what}: {err}")).into()
+    }
+}
+
+impl From<InputError> for Error {
+    fn from(e: InputError) -> Error {
+        Error::Input(Box::new(e))
+    }
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn location_of_span_is_one_based_and_names_the_line() {
+        let src = "a = 1\nbb = 22\n";
+        let loc = Location::from_span(src, 11..13);
+        assert_eq!((loc.line, loc.column, loc.width), (2, 6, 2));
+        assert_eq!(loc.text, "bb = 22");
+    }
+
+    #[test]
+    fn first_line_names_file_line_key() {
+        let src = "x = -1\n";
+        let e = InputError::new(Path::new("d.toml"), "x", "must be > 0")
+            .at(Some(Location::from_span(src, 4..6)));
+        let text = e.to_string();
+        assert_eq!(text.lines().next().unwrap(), "d.toml:1:5: x: must be > 0");
+        assert!(text.lines().last().unwrap().ends_with("    ^^"));
+    }
+}

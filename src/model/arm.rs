@@ -1,0 +1,165 @@
+//! The link subsystem: parameters, the lumped-mass rule and the coefficients of eqs (2)–(4), (A),
+//! (B), (7) and (8) of MODEL.md, precomputed once per (payload, l1) because the statics run
+//! millions of times.
+
+use super::spring::Spring;
+
+/// The flexible link as identified (MODEL.md, "The paper's platform").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Link {
+    /// l (m).
+    pub length: f64,
+    /// EI (N·m²).
+    pub flexural_rigidity: f64,
+    /// Total link mass (kg); informative, the model uses the lumped masses.
+    pub mass: f64,
+    /// m_la1 (kg), inertial mass of the base section.
+    pub m_la1: f64,
+    /// m_la2 (kg), inertial mass of the attachment section, identified at `l1_ref`.
+    pub m_la2: f64,
+    /// m_lg1 (kg), gravitational mass of the base section.
+    pub m_lg1: f64,
+    /// m_lg2 (kg), gravitational mass of the attachment section, identified at `l1_ref`.
+    pub m_lg2: f64,
+    /// l1 (m) at which the lumped masses were identified.
+    pub l1_ref: f64,
+}
+
+/// The four lumped masses at a given λ (MODEL.md, "When the design moves l1").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LumpedMasses {
+    pub m_la1: f64,
+    pub m_la2: f64,
+    pub m_lg1: f64,
+    pub m_lg2: f64,
+}
+
+impl Link {
+    /// Base-section masses stay; attachment-section masses scale with (1 − λ)/(1 − λ_ref).
+    pub fn masses_at(&self, l1: f64) -> LumpedMasses {
+        let scale = (self.length - l1) / (self.length - self.l1_ref);
+        LumpedMasses {
+            m_la1: self.m_la1,
+            m_la2: self.m_la2 * scale,
+            m_lg1: self.m_lg1,
+            m_lg2: self.m_lg2 * scale,
+        }
+    }
+
+    /// λ = l1/l.
+    pub fn lambda(&self, l1: f64) -> f64 {
+        l1 / self.length
+    }
+}
+
+/// Weights a(λ), b(λ) of eqs (3)–(4); a + b = 1.
+pub fn section_weights(lambda: f64) -> (f64, f64) {
+    let a = (3.0 * lambda - lambda * lambda) / 2.0;
+    (a, 1.0 - a)
+}
+
+/// One payload on one link with the spring attached at l1 (and possibly no spring).
+///
+/// Field names follow the equations: `gamma1`, `gamma2` of (3)–(4); `c_f` and `k_b` the
+/// F_eff and bending coefficients of (2); `a_*` the coefficients of (A), `b_*` of (B); `c7`,
+/// `c8` the compliances of (7)–(8).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arm {
+    pub length: f64,
+    pub lambda: f64,
+    pub l1: f64,
+    pub m_tip: f64,
+    pub g: f64,
+    pub ei: f64,
+    pub masses: LumpedMasses,
+    pub spring: Spring,
+    pub gamma1: f64,
+    pub gamma2: f64,
+    pub c_f: f64,
+    pub k_b: f64,
+    pub a_in: f64,
+    pub a_g: f64,
+    pub a_f: f64,
+    pub b_in: f64,
+    pub b_g: f64,
+    pub c7: f64,
+    pub c8: f64,
+}
+
+impl Arm {
+    /// Precompute the coefficients. `spring.l1` sets λ; pass [`Spring::none`] at the same l1 for
+    /// the uncompensated reference (MODEL.md: it uses the same λ).
+    pub fn new(link: &Link, g: f64, m_tip: f64, spring: Spring) -> Arm {
+        let l = link.length;
+        let l1 = spring.l1;
+        let lambda = link.lambda(l1);
+        let m = link.masses_at(l1);
+        let (a, b) = section_weights(lambda);
+        let ei = link.flexural_rigidity;
+        Arm {
+            length: l,
+            lambda,
+            l1,
+            m_tip,
+            g,
+            ei,
+            masses: m,
+            spring,
+            gamma1: l * l * (m_tip + m.m_la1 * a + m.m_la2 * b), // (3)
+            gamma2: l * g * (m_tip + m.m_lg1 * a + m.m_lg2 * b), // (4)
+            c_f: l * (lambda.powi(3) - 3.0 * lambda * lambda) / 2.0, // (2)
+            k_b: 3.0 * ei / l,                                   // (2)
+            a_in: l * l * (m_tip + m.m_la1),                     // (A)
+            a_g: l * g * (m_tip + m.m_lg1),                      // (A)
+            a_f: lambda * l,                                     // (A)
+            b_in: (1.0 - lambda) * l * l * (m_tip + m.m_la2),    // (B)
+            b_g: (1.0 - lambda) * l * g * (m_tip + m.m_lg2),     // (B)
+            c7: l * lambda / (6.0 * ei),                         // (7)
+            c8: l / (6.0 * ei),                                  // (8)
+        }
+    }
+
+    /// The same arm with another spring at the same l1 (for the uncompensated reference).
+    pub fn with_spring(&self, spring: Spring) -> Arm {
+        debug_assert_eq!(spring.l1, self.l1);
+        Arm { spring, ..*self }
+    }
+
+    /// Link equation (2) solved for θ̈t.
+    #[inline]
+    pub fn tip_acceleration(&self, theta_m: f64, theta_t: f64, f_eff: f64) -> f64 {
+        -(self.gamma2 * theta_t.cos() + self.c_f * f_eff + self.k_b * (theta_t - theta_m))
+            / self.gamma1
+    }
+
+    /// Coupling torque, eq (A).
+    #[inline]
+    pub fn coupling_torque(&self, theta_t: f64, tip_acc: f64, f_eff: f64) -> f64 {
+        self.a_in * tip_acc + self.a_g * theta_t.cos() - self.a_f * f_eff
+    }
+
+    /// Bending moment at the attachment point B, eq (B).
+    #[inline]
+    pub fn attachment_torque(&self, theta_t: f64, tip_acc: f64) -> f64 {
+        self.b_in * tip_acc + self.b_g * theta_t.cos()
+    }
+
+    /// Chord angle of B from the torques, eq (7).
+    #[inline]
+    pub fn attachment_angle(&self, theta_m: f64, gamma_coup: f64, gamma_a: f64) -> f64 {
+        theta_m - self.c7 * (gamma_a + 2.0 * gamma_coup)
+    }
+
+    /// Chord angle of the tip from the torques, eq (8).
+    #[inline]
+    pub fn tip_angle(&self, theta_m: f64, gamma_coup: f64, gamma_a: f64) -> f64 {
+        let lam = self.lambda;
+        theta_m + self.c8 * ((lam - 2.0) * gamma_a + (lam * lam - 3.0 * lam) * gamma_coup)
+    }
+
+    /// Potential energy of the link with the motor at θm and no spring: gravity of the lumped
+    /// mass plus the bending energy of (2) (used to check energy conservation).
+    pub fn potential_energy_without_spring(&self, theta_m: f64, theta_t: f64) -> f64 {
+        self.gamma2 * theta_t.sin() + 0.5 * self.k_b * (theta_t - theta_m).powi(2)
+    }
+}

@@ -1,0 +1,160 @@
+//! The implicit algebraic loop of MODEL.md: (2), (A), (B), (7) and (5) coupled through θa.
+//!
+//! Two entry points share it: the dynamic loop at a state (θm, θt given, θa unknown) and the
+//! static equilibrium (θ̈t = 0, θt and θa unknown). Both are Newton iterations on fixed-size
+//! nalgebra types, allocation-free.
+
+use nalgebra::{Matrix2, Vector2};
+
+use super::arm::Arm;
+
+/// Newton stops when the step is below this (rad).
+pub const NEWTON_TOL: f64 = 1e-12;
+const MAX_ITERATIONS: usize = 40;
+
+/// The loop did not converge (extreme inputs); carries the pose for the report.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("the implicit loop did not converge at θm = {:.3}°", theta_m.to_degrees())]
+pub struct NoConvergence {
+    pub theta_m: f64,
+}
+
+/// Everything the loop determines at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopState {
+    pub theta_m: f64,
+    pub theta_t: f64,
+    pub theta_a: f64,
+    pub f_eff: f64,
+    pub tip_acc: f64,
+    pub gamma_coup: f64,
+    pub gamma_a: f64,
+}
+
+impl Arm {
+    /// Residual of (7) given θa, with θ̈t, Γcoup, Γa from (2), (A), (B); also returns its
+    /// derivative in θa and the intermediate quantities.
+    #[inline]
+    fn loop_residual(
+        &self,
+        theta_m: f64,
+        theta_t: f64,
+        cos_t: f64,
+        theta_a: f64,
+    ) -> (f64, f64, LoopState) {
+        let (f, df) = self.spring.effective_force(theta_m, theta_a);
+        let acc =
+            -(self.gamma2 * cos_t + self.c_f * f + self.k_b * (theta_t - theta_m)) / self.gamma1;
+        let d_acc = -self.c_f * df / self.gamma1;
+        let gc = self.a_in * acc + self.a_g * cos_t - self.a_f * f;
+        let ga = self.b_in * acc + self.b_g * cos_t;
+        let r = theta_a - theta_m + self.c7 * (ga + 2.0 * gc);
+        let dr = 1.0 + self.c7 * ((self.b_in + 2.0 * self.a_in) * d_acc - 2.0 * self.a_f * df);
+        let state = LoopState {
+            theta_m,
+            theta_t,
+            theta_a,
+            f_eff: f,
+            tip_acc: acc,
+            gamma_coup: gc,
+            gamma_a: ga,
+        };
+        (r, dr, state)
+    }
+
+    /// Solve the loop at a dynamic state: θm and θt given, θa found by Newton from `theta_a0`.
+    pub fn solve_loop(
+        &self,
+        theta_m: f64,
+        theta_t: f64,
+        theta_a0: f64,
+    ) -> Result<LoopState, NoConvergence> {
+        let cos_t = theta_t.cos();
+        let mut theta_a = theta_a0;
+        for _ in 0..MAX_ITERATIONS {
+            let (r, dr, _) = self.loop_residual(theta_m, theta_t, cos_t, theta_a);
+            let step = r / dr;
+            if !step.is_finite() {
+                break;
+            }
+            theta_a -= step;
+            if step.abs() < NEWTON_TOL {
+                // Evaluate at the converged θa so that every output is consistent with it.
+                return Ok(self.loop_residual(theta_m, theta_t, cos_t, theta_a).2);
+            }
+        }
+        Err(NoConvergence { theta_m })
+    }
+
+    /// Static equilibrium at θm (θ̈t = 0): Newton in (θt, θa) on (2) and (7).
+    ///
+    /// `guess` is (θt, θa); `None` starts from the rigid pose θt = θa = θm.
+    pub fn solve_static(
+        &self,
+        theta_m: f64,
+        guess: Option<(f64, f64)>,
+    ) -> Result<LoopState, NoConvergence> {
+        let (mut theta_t, mut theta_a) = guess.unwrap_or((theta_m, theta_m));
+        let c_gc = self.b_g + 2.0 * self.a_g; // ∂(Γa + 2Γcoup)/∂cos θt at θ̈t = 0
+        for _ in 0..MAX_ITERATIONS {
+            let (sin_t, cos_t) = theta_t.sin_cos();
+            let (f, df) = self.spring.effective_force(theta_m, theta_a);
+            // (2) with θ̈t = 0, and (7) with (A), (B) at θ̈t = 0.
+            let r = Vector2::new(
+                self.gamma2 * cos_t + self.c_f * f + self.k_b * (theta_t - theta_m),
+                theta_a - theta_m + self.c7 * (c_gc * cos_t - 2.0 * self.a_f * f),
+            );
+            let jac = Matrix2::new(
+                self.k_b - self.gamma2 * sin_t,
+                self.c_f * df,
+                -self.c7 * c_gc * sin_t,
+                1.0 - 2.0 * self.c7 * self.a_f * df,
+            );
+            let Some(step) = jac.lu().solve(&r) else {
+                break;
+            };
+            if !(step[0].is_finite() && step[1].is_finite()) {
+                break;
+            }
+            theta_t -= step[0];
+            theta_a -= step[1];
+            if step[0].abs().max(step[1].abs()) < NEWTON_TOL {
+                return Ok(self.static_state(theta_m, theta_t, theta_a));
+            }
+        }
+        Err(NoConvergence { theta_m })
+    }
+
+    /// The static quantities at a converged (θt, θa).
+    fn static_state(&self, theta_m: f64, theta_t: f64, theta_a: f64) -> LoopState {
+        let (f, _) = self.spring.effective_force(theta_m, theta_a);
+        LoopState {
+            theta_m,
+            theta_t,
+            theta_a,
+            f_eff: f,
+            tip_acc: 0.0,
+            gamma_coup: self.coupling_torque(theta_t, 0.0, f),
+            gamma_a: self.attachment_torque(theta_t, 0.0),
+        }
+    }
+
+    /// −∂θ̈t/∂θt at a loop state, motor clamped, loop included (implicit function theorem).
+    pub fn tip_stiffness(&self, s: &LoopState) -> f64 {
+        let sin_t = s.theta_t.sin();
+        let (_, df) = self.spring.effective_force(s.theta_m, s.theta_a);
+        let dacc_dt = (self.gamma2 * sin_t - self.k_b) / self.gamma1;
+        let dacc_da = -self.c_f * df / self.gamma1;
+        let inertia = self.b_in + 2.0 * self.a_in;
+        let dr_dt = self.c7 * (inertia * dacc_dt - (self.b_g + 2.0 * self.a_g) * sin_t);
+        let dr_da = 1.0 + self.c7 * (inertia * dacc_da - 2.0 * self.a_f * df);
+        -(dacc_dt - dacc_da * dr_dt / dr_da)
+    }
+
+    /// First natural frequency (Hz) about a static equilibrium: f = √(−∂θ̈t/∂θt) / 2π
+    /// (MODEL.md, "Statics"). `None` if the equilibrium is unstable.
+    pub fn natural_frequency(&self, s: &LoopState) -> Option<f64> {
+        let w2 = self.tip_stiffness(s);
+        (w2 > 0.0).then(|| w2.sqrt() / std::f64::consts::TAU)
+    }
+}

@@ -1,0 +1,14 @@
+//! The flexible-link model of MODEL.md: link coefficients, the spring force, the implicit loop
+//! (statics and dynamics), the natural frequency and the estimators.
+
+pub mod arm;
+pub mod estimators;
+pub mod loop_solve;
+pub mod spring;
+pub mod statics;
+
+pub use arm::{Arm, Link, LumpedMasses};
+pub use estimators::Estimate;
+pub use loop_solve::{LoopState, NoConvergence};
+pub use spring::Spring;
+pub use statics::{PoseGrid, PoseSweep};

@@ -1,0 +1,87 @@
+//! The spring mechanism as the link sees it (MODEL.md, eq (5) and "The real mechanism").
+//!
+//! n identical springs in parallel behave as one force F = K (d + e) along B→A, with d = |AB|,
+//! K = n k_i and the pre-extension e = c + F_i/k_i; e = 0 is the ideal zero-free-length spring
+//! of eq (5).
+
+/// Total stiffness, geometry and pre-extension of a compensator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spring {
+    /// K (N/m), all springs together; 0 means no compensator.
+    pub stiffness: f64,
+    /// l1 (m): attachment point B on the link, from the motor axis.
+    pub l1: f64,
+    /// l_s (m): height of the rope guide A above the motor axis.
+    pub l_s: f64,
+    /// e (m): pre-extension beyond the zero-free-length setting.
+    pub pre_extension: f64,
+}
+
+impl Spring {
+    /// No compensator, but λ still set by `l1` (the uncompensated reference of a design).
+    pub fn none(l1: f64) -> Spring {
+        Spring {
+            stiffness: 0.0,
+            l1,
+            l_s: 0.0,
+            pre_extension: 0.0,
+        }
+    }
+
+    /// d = |AB| with B at chord angle θa (MODEL.md, real mechanism).
+    #[inline]
+    pub fn length_ab(&self, theta_a: f64) -> f64 {
+        (self.l1 * self.l1 + self.l_s * self.l_s - 2.0 * self.l1 * self.l_s * theta_a.sin())
+            .max(0.0)
+            .sqrt()
+    }
+
+    /// Total rope tension K (d + e) (N).
+    #[inline]
+    pub fn tension(&self, theta_a: f64) -> f64 {
+        self.stiffness * (self.length_ab(theta_a) + self.pre_extension)
+    }
+
+    /// F_eff and ∂F_eff/∂θa at (θm, θa).
+    ///
+    /// F_eff = K (1 + e/d) (λ l sin(θm − θa) + l_s cos θm): eq (5) times the real mechanism's
+    /// factor (d + e)/d, which is exactly 1 for e = 0.
+    #[inline]
+    pub fn effective_force(&self, theta_m: f64, theta_a: f64) -> (f64, f64) {
+        if self.stiffness == 0.0 {
+            return (0.0, 0.0);
+        }
+        let (s_ma, c_ma) = (theta_m - theta_a).sin_cos();
+        let arm = self.l1 * s_ma + self.l_s * theta_m.cos();
+        let d_arm = -self.l1 * c_ma;
+        if self.pre_extension == 0.0 {
+            return (self.stiffness * arm, self.stiffness * d_arm);
+        }
+        let (s_a, c_a) = theta_a.sin_cos();
+        let d = (self.l1 * self.l1 + self.l_s * self.l_s - 2.0 * self.l1 * self.l_s * s_a).sqrt();
+        let dd = -self.l1 * self.l_s * c_a / d;
+        let factor = 1.0 + self.pre_extension / d;
+        let d_factor = -self.pre_extension * dd / (d * d);
+        (
+            self.stiffness * factor * arm,
+            self.stiffness * (factor * d_arm + d_factor * arm),
+        )
+    }
+
+    /// Eq (5) as printed (zero-free-length spring), for the estimator (12) and for tests.
+    pub fn paper_force(&self, theta_m: f64, theta_a: f64) -> f64 {
+        self.stiffness * (self.l1 * (theta_m - theta_a).sin() + self.l_s * theta_m.cos())
+    }
+
+    /// F_eff from the geometry itself: the tension along B→A projected on (−sin θm, cos θm).
+    /// Slower than [`Spring::effective_force`]; it is the independent check of it.
+    pub fn effective_force_from_geometry(&self, theta_m: f64, theta_a: f64) -> f64 {
+        let b = [self.l1 * theta_a.cos(), self.l1 * theta_a.sin()];
+        let a = [0.0, self.l_s];
+        let ba = [a[0] - b[0], a[1] - b[1]];
+        let d = ba[0].hypot(ba[1]);
+        let tension = self.stiffness * (d + self.pre_extension);
+        let normal = [-theta_m.sin(), theta_m.cos()];
+        tension * (ba[0] * normal[0] + ba[1] * normal[1]) / d
+    }
+}

@@ -1,0 +1,112 @@
+//! Output files: every file is written to a temporary file in its folder and renamed into place,
+//! so an interrupted command leaves the previous results intact and never a half-written file.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, InputError};
+
+/// Write `bytes` to `path` atomically (temp file in the same folder, then rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".gravcomp-")
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(|e| Error::io(path, "write the output file", &e))?;
+    tmp.write_all(bytes)
+        .and_then(|_| tmp.as_file().sync_all())
+        .map_err(|e| Error::io(path, "write the output file", &e))?;
+    tmp.persist(path)
+        .map_err(|e| Error::io(path, "write the output file", &e.error))?;
+    Ok(())
+}
+
+/// An output folder that exists and is writable.
+#[derive(Debug, Clone)]
+pub struct OutputDir {
+    pub path: PathBuf,
+}
+
+impl OutputDir {
+    /// Create the folder (and its parents) and check that a file can be written in it, before
+    /// any work is done.
+    pub fn create(path: &Path) -> Result<OutputDir, Error> {
+        if path.exists() && !path.is_dir() {
+            return Err(InputError::new(path, "--out", "exists and is not a folder").into());
+        }
+        std::fs::create_dir_all(path).map_err(|e| {
+            Error::from(InputError::new(
+                path,
+                "--out",
+                format!("cannot create the output folder: {e}"),
+            ))
+        })?;
+        tempfile::Builder::new()
+            .prefix(".gravcomp-probe-")
+            .tempfile_in(path)
+            .map_err(|e| {
+                Error::from(InputError::new(
+                    path,
+                    "--out",
+                    format!("cannot write in the output folder: {e}"),
+                ))
+            })?;
+        Ok(OutputDir {
+            path: path.to_path_buf(),
+        })
+    }
+
+    pub fn file(&self, name: &str) -> PathBuf {
+        self.path.join(name)
+    }
+
+    pub fn write(&self, name: &str, bytes: &[u8]) -> Result<PathBuf, Error> {
+        let p = self.file(name);
+        write_atomic(&p, bytes)?;
+        Ok(p)
+    }
+}
+
+/// Fail loudly rather than print a number we cannot stand behind.
+pub fn ensure_finite(what: &str, x: f64) -> Result<f64, Error> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::Internal(format!("{what} is not finite ({x})")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_and_leaves_no_temp_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.json");
+        write_atomic(&p, b"one").unwrap();
+        write_atomic(&p, b"two").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+    }
+
+    #[test]
+    fn output_dir_under_a_file_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("file");
+        std::fs::write(&f, b"x").unwrap();
+        assert!(matches!(
+            OutputDir::create(&f.join("sub")),
+            Err(Error::Input(_))
+        ));
+        assert!(matches!(OutputDir::create(&f), Err(Error::Input(_))));
+    }
+}

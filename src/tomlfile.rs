@@ -1,0 +1,254 @@
+//! Reading TOML input files with errors that name the file, the dotted key and the line.
+
+use std::path::{Path, PathBuf};
+
+use serde::de::DeserializeOwned;
+use toml::Spanned;
+
+use crate::error::{Error, InputError, Location};
+
+/// A TOML file read into memory, kept for locating errors.
+#[derive(Debug, Clone)]
+pub struct TomlSource {
+    pub path: PathBuf,
+    pub text: String,
+}
+
+/// Input files larger than this are refused up front (a catalog of 100,000 springs is ~40 MB).
+pub const MAX_INPUT_BYTES: u64 = 256 * 1024 * 1024;
+
+impl TomlSource {
+    pub fn read(path: &Path) -> Result<TomlSource, Error> {
+        let meta = std::fs::metadata(path).map_err(|e| Error::io(path, "read the file", &e))?;
+        if meta.is_dir() {
+            return Err(InputError::new(path, "", "is a directory, expected a TOML file").into());
+        }
+        if meta.len() > MAX_INPUT_BYTES {
+            return Err(InputError::new(
+                path,
+                "",
+                format!(
+                    "file is {} bytes, over the {MAX_INPUT_BYTES}-byte limit",
+                    meta.len()
+                ),
+            )
+            .into());
+        }
+        let bytes = std::fs::read(path).map_err(|e| Error::io(path, "read the file", &e))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|e| InputError::new(path, "", format!("not UTF-8 text ({e})")))?;
+        Ok(TomlSource {
+            path: path.to_path_buf(),
+            text,
+        })
+    }
+
+    pub fn from_text(path: &Path, text: &str) -> TomlSource {
+        TomlSource {
+            path: path.to_path_buf(),
+            text: text.to_string(),
+        }
+    }
+
+    /// Deserialize the whole file, turning toml's errors into one-line [`InputError`]s.
+    pub fn parse<T: DeserializeOwned>(&self) -> Result<T, Error> {
+        toml::from_str(&self.text).map_err(|e| self.toml_error(&e).into())
+    }
+
+    fn toml_error(&self, e: &toml::de::Error) -> InputError {
+        let message = e.message().trim().replace('\n', "; ");
+        let Some(span) = e.span() else {
+            return InputError::new(&self.path, "", message);
+        };
+        let mut key = self.key_at(span.start);
+        // "missing field `x`" points at the table that lacks it.
+        if let Some(field) = backticked(&message, "missing field") {
+            key = join(&self.table_at(span.start), &field);
+        } else if let Some(field) = backticked(&message, "unknown field") {
+            key = join(&self.table_at(span.start), &field);
+        }
+        InputError::new(&self.path, key, message).at(Some(Location::from_span(&self.text, span)))
+    }
+
+    /// An error about a value we hold with its span.
+    pub fn error_at<T>(
+        &self,
+        key: &str,
+        value: &Spanned<T>,
+        message: impl Into<String>,
+    ) -> InputError {
+        InputError::new(&self.path, key, message)
+            .at(Some(Location::from_span(&self.text, value.span())))
+    }
+
+    /// An error about a key with no span (a missing optional table, a cross-field rule).
+    pub fn error(&self, key: &str, message: impl Into<String>) -> InputError {
+        InputError::new(&self.path, key, message)
+    }
+
+    /// Dotted name of the table header governing byte `offset` (`""` for the root).
+    fn table_at(&self, offset: usize) -> String {
+        // Up to the end of the line holding `offset`: a span may point at a `[table]` header.
+        let offset = offset.min(self.text.len());
+        let end = self.text[offset..]
+            .find('\n')
+            .map_or(self.text.len(), |i| offset + i);
+        let before = &self.text[..end];
+        let mut table = String::new();
+        let mut index: std::collections::HashMap<String, usize> = Default::default();
+        for line in before.lines() {
+            let t = line.trim();
+            if let Some(name) = t.strip_prefix("[[").and_then(|r| r.split("]]").next()) {
+                let name = name.trim().to_string();
+                let i = index.entry(name.clone()).or_insert(0);
+                table = format!("{name}[{i}]");
+                *i += 1;
+            } else if let Some(name) = t.strip_prefix('[').and_then(|r| r.split(']').next()) {
+                table = name.trim().to_string();
+            }
+        }
+        table
+    }
+
+    /// Dotted key of the `key = value` line holding byte `offset`.
+    fn key_at(&self, offset: usize) -> String {
+        let start = self.text[..offset.min(self.text.len())]
+            .rfind('\n')
+            .map_or(0, |i| i + 1);
+        let line = self.text[start..].lines().next().unwrap_or("");
+        let table = self.table_at(offset);
+        match line.split_once('=') {
+            Some((k, _)) if !line.trim_start().starts_with('[') => join(&table, k.trim()),
+            _ => table,
+        }
+    }
+}
+
+fn join(table: &str, key: &str) -> String {
+    if table.is_empty() {
+        key.to_string()
+    } else if key.is_empty() {
+        table.to_string()
+    } else {
+        format!("{table}.{key}")
+    }
+}
+
+/// The first `name` in backticks after `prefix` in a serde message.
+fn backticked(message: &str, prefix: &str) -> Option<String> {
+    let rest = message.strip_prefix(prefix)?;
+    let start = rest.find('`')? + 1;
+    let len = rest[start..].find('`')?;
+    Some(rest[start..start + len].to_string())
+}
+
+/// Checks of single values, each error pointing at the value.
+pub struct Checker<'a> {
+    pub src: &'a TomlSource,
+}
+
+impl Checker<'_> {
+    pub fn finite(&self, key: &str, v: &Spanned<f64>) -> Result<f64, InputError> {
+        let x = *v.get_ref();
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self
+                .src
+                .error_at(key, v, format!("must be a finite number (got {x})")))
+        }
+    }
+
+    pub fn positive(&self, key: &str, v: &Spanned<f64>) -> Result<f64, InputError> {
+        let x = self.finite(key, v)?;
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.src.error_at(key, v, format!("must be > 0 (got {x})")))
+        }
+    }
+
+    pub fn non_negative(&self, key: &str, v: &Spanned<f64>) -> Result<f64, InputError> {
+        let x = self.finite(key, v)?;
+        if x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.src.error_at(key, v, format!("must be ≥ 0 (got {x})")))
+        }
+    }
+
+    pub fn in_range(
+        &self,
+        key: &str,
+        v: &Spanned<f64>,
+        lo: f64,
+        hi: f64,
+    ) -> Result<f64, InputError> {
+        let x = self.finite(key, v)?;
+        if (lo..=hi).contains(&x) {
+            Ok(x)
+        } else {
+            Err(self
+                .src
+                .error_at(key, v, format!("must be in [{lo}, {hi}] (got {x})")))
+        }
+    }
+
+    pub fn positive_int(&self, key: &str, v: &Spanned<i64>) -> Result<usize, InputError> {
+        let x = *v.get_ref();
+        if x >= 1 {
+            Ok(x as usize)
+        } else {
+            Err(self
+                .src
+                .error_at(key, v, format!("must be a whole number ≥ 1 (got {x})")))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(serde::Deserialize, Debug)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)]
+    struct Doc {
+        a: f64,
+        t: T,
+    }
+    #[derive(serde::Deserialize, Debug)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)]
+    struct T {
+        x: f64,
+        y: f64,
+    }
+
+    fn err(text: &str) -> InputError {
+        match TomlSource::from_text(Path::new("f.toml"), text).parse::<Doc>() {
+            Err(Error::Input(e)) => *e,
+            other => panic!("expected an input error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn unknown_key_is_named_with_its_table_and_line() {
+        let e = err("a = 1.0\n[t]\nx = 1.0\ny = 2.0\nz = 3.0\n");
+        assert_eq!(e.key, "t.z");
+        assert_eq!(e.location.unwrap().line, 5);
+    }
+
+    #[test]
+    fn wrong_type_is_named_at_its_value() {
+        let e = err("a = \"one\"\n[t]\nx = 1.0\ny = 2.0\n");
+        assert_eq!(e.key, "a");
+        assert_eq!(e.location.unwrap().line, 1);
+    }
+
+    #[test]
+    fn missing_key_is_named() {
+        let e = err("a = 1.0\n[t]\nx = 1.0\n");
+        assert_eq!(e.key, "t.y");
+    }
+}

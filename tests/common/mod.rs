@@ -1,0 +1,57 @@
+//! Shared fixtures: the paper's platform (MODEL.md, Table 1).
+#![allow(dead_code)]
+
+use gravcomp::model::{Arm, Link, Spring};
+
+pub const G: f64 = 9.81;
+pub const PAYLOADS: [f64; 3] = [1.83, 2.13, 2.43];
+
+pub fn table1_link() -> Link {
+    Link {
+        length: 2.02,
+        flexural_rigidity: 841.78,
+        mass: 0.27,
+        m_la1: 0.117,
+        m_la2: 0.032,
+        m_lg1: 0.137,
+        m_lg2: 0.080,
+        l1_ref: 0.250,
+    }
+}
+
+pub fn paper_spring() -> Spring {
+    Spring {
+        stiffness: 597.8,
+        l1: 0.250,
+        l_s: 0.297,
+        pre_extension: 0.0,
+    }
+}
+
+pub fn paper_arm(m_tip: f64) -> Arm {
+    Arm::new(&table1_link(), G, m_tip, paper_spring())
+}
+
+/// A small deterministic generator (SplitMix64) for "random" states without a dependency.
+pub struct Rng(pub u64);
+impl Rng {
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next_f64()
+    }
+}
+
+pub fn bin() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_gravcomp"))
+}
+
+pub fn repo_file(rel: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
