@@ -5,10 +5,10 @@ use std::path::{Path, PathBuf};
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::design::{Design, StiffnessSpec};
+use crate::catalog::{self, Catalog};
+use crate::design::{Design, ResolvedCompensator};
 use crate::error::{Error, InputError};
 use crate::evaluate;
-use crate::model::Spring;
 
 const EXIT_CODES: &str = "\
 Exit codes:
@@ -46,6 +46,18 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
     },
+    /// Spring catalogs.
+    #[command(subcommand, after_help = EXIT_CODES)]
+    Catalog(CatalogCommand),
+}
+
+#[derive(Subcommand, Debug)]
+pub enum CatalogCommand {
+    /// Validate a catalog: a summary (counts, rate and extension ranges) and every problem.
+    Check {
+        /// Catalog file (TOML, `[[spring]]` records).
+        file: PathBuf,
+    },
 }
 
 /// Parse the arguments and run; returns the process exit code.
@@ -74,26 +86,59 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
 fn run(cli: Cli) -> Result<i32, Error> {
     match cli.command {
         Command::Evaluate { design, format } => run_evaluate(&design, format),
+        Command::Catalog(CatalogCommand::Check { file }) => run_catalog_check(&file),
     }
 }
 
-/// The design file's compensator as a model spring.
-pub fn fixed_spring(design: &Design) -> Result<Spring, Error> {
-    match &design.compensator.stiffness {
-        StiffnessSpec::Total(k) => Ok(design.compensator.spring(*k)),
-        StiffnessSpec::Part { .. } => Err(InputError::new(
-            &design.path,
-            "compensator.part_number",
-            "catalog parts are not supported yet: give stiffness_total_n_per_m",
-        )
-        .into()),
+/// The catalog to use: the flag, else the design file's `catalog`.
+pub fn catalog_path(design: &Design, flag: Option<&Path>) -> Option<PathBuf> {
+    flag.map(Path::to_path_buf)
+        .or_else(|| design.catalog.clone())
+}
+
+/// The design file's compensator, loading the catalog only when it names a part.
+pub fn fixed_compensator(
+    design: &Design,
+    catalog: Option<&Path>,
+) -> Result<ResolvedCompensator, Error> {
+    if !design.fixed_needs_catalog() {
+        return design.resolve_fixed(None);
     }
+    let cat = match catalog_path(design, catalog) {
+        Some(p) => Some(Catalog::load(&p, true)?),
+        None => None,
+    };
+    design.resolve_fixed(cat.as_ref())
+}
+
+fn run_catalog_check(path: &Path) -> Result<i32, Error> {
+    let src = crate::tomlfile::TomlSource::read(path)?;
+    let cat = Catalog::from_source(&src)?;
+    print_stdout(&catalog::summary(&cat));
+    for p in &cat.problems {
+        print_stdout(&format!(
+            "problem: {}\n",
+            p.to_string().lines().next().unwrap_or("")
+        ));
+    }
+    if cat.parts.is_empty() {
+        eprintln!(
+            "error: {}: the catalog holds no usable spring",
+            path.display()
+        );
+        return Ok(crate::error::exit::BAD_INPUT);
+    }
+    Ok(if cat.problems.is_empty() {
+        0
+    } else {
+        crate::error::exit::BAD_INPUT
+    })
 }
 
 fn run_evaluate(path: &Path, format: Format) -> Result<i32, Error> {
     let design = Design::load(path)?;
-    let spring = fixed_spring(&design)?;
-    let eval = evaluate::evaluate(&design, spring)?;
+    let fixed = fixed_compensator(&design, None)?;
+    let eval = evaluate::evaluate(&design, fixed.spring)?;
     match format {
         Format::Table => print_stdout(&evaluate::render_table(&eval)),
         Format::Json => print_stdout(&(to_json(&eval)? + "\n")),

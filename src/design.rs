@@ -9,7 +9,9 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use toml::Spanned;
 
+use crate::catalog::Catalog;
 use crate::error::{Error, InputError};
+use crate::mechanism::{Mechanism, RodLimits, SpringCount};
 use crate::model::{Link, PoseGrid, Spring};
 use crate::tomlfile::{Checker, TomlSource};
 
@@ -199,6 +201,89 @@ impl FixedCompensator {
             l1: self.l1,
             l_s: self.l_s,
             pre_extension: self.pre_extension,
+        }
+    }
+}
+
+/// The fixed compensator with its stiffness known: an ideal spring, or real catalog springs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResolvedCompensator {
+    pub spring: Spring,
+    /// The real springs, when the design names a catalog part.
+    pub mechanism: Option<Mechanism>,
+    /// For reports: "ideal 597.8 N/m" or "McMaster-Carr 9654K497 ×2/side ×2 sides".
+    pub label: String,
+}
+
+impl Design {
+    /// Does the fixed compensator need the catalog?
+    pub fn fixed_needs_catalog(&self) -> bool {
+        matches!(self.compensator.stiffness, StiffnessSpec::Part { .. })
+    }
+
+    /// Resolve the fixed compensator; `catalog` is needed only for a catalog part.
+    pub fn resolve_fixed(&self, catalog: Option<&Catalog>) -> Result<ResolvedCompensator, Error> {
+        let c = &self.compensator;
+        match &c.stiffness {
+            StiffnessSpec::Total(k) => Ok(ResolvedCompensator {
+                spring: c.spring(*k),
+                mechanism: None,
+                label: format!("ideal {k} N/m"),
+            }),
+            StiffnessSpec::Part {
+                vendor,
+                part_number,
+                springs_per_side,
+                sides,
+            } => {
+                let Some(catalog) = catalog else {
+                    return Err(InputError::new(
+                        &self.path,
+                        "catalog",
+                        "compensator.part_number needs a catalog: set `catalog` or pass --catalog",
+                    )
+                    .into());
+                };
+                let part = catalog
+                    .find(vendor.as_deref(), part_number)
+                    .ok_or_else(|| {
+                        InputError::new(
+                            &self.path,
+                            "compensator.part_number",
+                            format!(
+                                "{part_number} is not in the catalog {}",
+                                catalog.path.display()
+                            ),
+                        )
+                    })?;
+                let mechanism = Mechanism {
+                    rating: part.rating,
+                    count: SpringCount {
+                        per_side: *springs_per_side,
+                        sides: *sides,
+                    },
+                    l1: c.l1,
+                    l_s: c.l_s,
+                    pre_extension: c.pre_extension,
+                };
+                Ok(ResolvedCompensator {
+                    spring: mechanism.spring(),
+                    mechanism: Some(mechanism),
+                    label: format!(
+                        "{} {} ×{springs_per_side}/side ×{sides} sides",
+                        part.vendor, part.part_number
+                    ),
+                })
+            }
+        }
+    }
+
+    /// The rod limits of the search bounds.
+    pub fn rod_limits(&self) -> RodLimits {
+        RodLimits {
+            height_limit: self.search.rod_height_limit,
+            hardware_allowance: self.search.hardware_allowance,
+            slack_margin: self.search.slack_margin,
         }
     }
 }

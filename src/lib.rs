@@ -5,10 +5,12 @@
 //! [`error`] → [`model`] (the physics of MODEL.md) → [`tomlfile`], [`design`] (the input
 //! files) → [`evaluate`] (statics reports) → [`output`] → [`cli`] (a thin command line).
 
+pub mod catalog;
 pub mod cli;
 pub mod design;
 pub mod error;
 pub mod evaluate;
+pub mod mechanism;
 pub mod model;
 pub mod output;
 pub mod tomlfile;

@@ -1,0 +1,260 @@
+//! The real spring mechanism (MODEL.md, "The real mechanism"): n identical commercial springs,
+//! their extension along the pose range, and the constraints a buildable design must meet.
+
+use serde::Serialize;
+
+use crate::model::Spring;
+
+/// What a spring's datasheet guarantees (SI).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpringRating {
+    /// k_i (N/m).
+    pub rate: f64,
+    /// F_i (N): force at free length.
+    pub initial_tension: f64,
+    /// L0 (m).
+    pub free_length: f64,
+    /// Largest extension beyond free length (m), as listed.
+    pub max_extension: f64,
+    /// Largest force (N).
+    pub max_load: f64,
+}
+
+impl SpringRating {
+    /// The extension limit: min(listed max extension, (max load − F_i)/k_i) (catalog rule).
+    pub fn usable_extension(&self) -> f64 {
+        self.max_extension
+            .min((self.max_load - self.initial_tension) / self.rate)
+    }
+
+    /// F_i/k_i (m): how far below free length the zero-force point lies.
+    pub fn tension_offset(&self) -> f64 {
+        self.initial_tension / self.rate
+    }
+}
+
+/// How many springs: `sides` × `per_side`, all identical, in parallel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+pub struct SpringCount {
+    pub per_side: usize,
+    pub sides: usize,
+}
+
+impl SpringCount {
+    pub fn total(&self) -> usize {
+        self.per_side * self.sides
+    }
+}
+
+/// Limits of the rod that carries the springs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RodLimits {
+    /// Top of the rod above the motor axis (m).
+    pub height_limit: f64,
+    /// Hooks, shackles and rope ends along the rod (m).
+    pub hardware_allowance: f64,
+    /// Smallest spring extension allowed anywhere (m): the rope never goes slack.
+    pub slack_margin: f64,
+}
+
+/// A buildable compensator: rated springs, their count, the geometry and the pre-extension.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mechanism {
+    pub rating: SpringRating,
+    pub count: SpringCount,
+    /// l1 (m).
+    pub l1: f64,
+    /// l_s (m).
+    pub l_s: f64,
+    /// e = c + F_i/k_i (m); 0 is the zero-free-length setting.
+    pub pre_extension: f64,
+}
+
+/// How hard the springs work over a range of rope lengths |AB|.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Usage {
+    /// Smallest and largest spring extension beyond free length (m).
+    pub extension_min_m: f64,
+    pub extension_max_m: f64,
+    /// Largest force in one spring (N).
+    pub force_max_n: f64,
+    pub extension_used_percent: f64,
+    pub load_used_percent: f64,
+    /// Rod height needed: l_s + L0 + largest extension + hardware allowance (m).
+    pub rod_height_m: f64,
+}
+
+/// A broken constraint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Violation {
+    Slack,
+    OverExtension,
+    OverLoad,
+    RodHeight,
+}
+
+impl Violation {
+    pub const ALL: [Violation; 4] = [
+        Violation::Slack,
+        Violation::OverExtension,
+        Violation::OverLoad,
+        Violation::RodHeight,
+    ];
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Violation::Slack => "slack",
+            Violation::OverExtension => "over_extension",
+            Violation::OverLoad => "over_load",
+            Violation::RodHeight => "rod_height",
+        }
+    }
+}
+
+impl Mechanism {
+    /// K = n k_i.
+    pub fn stiffness(&self) -> f64 {
+        self.count.total() as f64 * self.rating.rate
+    }
+
+    /// The mechanism as the model sees it: F = K (d + e) (MODEL.md).
+    pub fn spring(&self) -> Spring {
+        Spring {
+            stiffness: self.stiffness(),
+            l1: self.l1,
+            l_s: self.l_s,
+            pre_extension: self.pre_extension,
+        }
+    }
+
+    /// c = e − F_i/k_i: extension = d + c.
+    pub fn rope_offset(&self) -> f64 {
+        self.pre_extension - self.rating.tension_offset()
+    }
+
+    /// Spring extension beyond free length x = d + c at rope length d (m).
+    pub fn extension(&self, rope: f64) -> f64 {
+        rope + self.rope_offset()
+    }
+
+    /// Force in one spring F_i + k_i x (N); valid while x ≥ 0.
+    pub fn force_per_spring(&self, rope: f64) -> f64 {
+        self.rating.initial_tension + self.rating.rate * self.extension(rope)
+    }
+
+    /// Usage over rope lengths in [rope_min, rope_max] (deflection included by the caller).
+    pub fn usage(&self, rope_min: f64, rope_max: f64, rod: &RodLimits) -> Usage {
+        let x_max = self.extension(rope_max);
+        let f_max = self.force_per_spring(rope_max);
+        Usage {
+            extension_min_m: self.extension(rope_min),
+            extension_max_m: x_max,
+            force_max_n: f_max,
+            extension_used_percent: 100.0 * x_max / self.rating.max_extension,
+            load_used_percent: 100.0 * f_max / self.rating.max_load,
+            rod_height_m: self.l_s + self.rating.free_length + x_max + rod.hardware_allowance,
+        }
+    }
+
+    /// Every constraint the usage breaks.
+    pub fn violations(&self, u: &Usage, rod: &RodLimits) -> Vec<Violation> {
+        let mut v = Vec::new();
+        if u.extension_min_m < rod.slack_margin {
+            v.push(Violation::Slack);
+        }
+        if u.extension_max_m > self.rating.max_extension {
+            v.push(Violation::OverExtension);
+        }
+        if u.force_max_n > self.rating.max_load {
+            v.push(Violation::OverLoad);
+        }
+        if u.rod_height_m > rod.height_limit {
+            v.push(Violation::RodHeight);
+        }
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rating() -> SpringRating {
+        SpringRating {
+            rate: 200.0,
+            initial_tension: 10.0,
+            free_length: 0.2,
+            max_extension: 0.4,
+            max_load: 80.0,
+        }
+    }
+
+    #[test]
+    fn usable_extension_takes_the_smaller_limit() {
+        assert!((rating().usable_extension() - 0.35).abs() < 1e-15);
+        let r = SpringRating {
+            max_load: 100.0,
+            ..rating()
+        };
+        assert!((r.usable_extension() - 0.4).abs() < 1e-15);
+    }
+
+    #[test]
+    fn total_force_is_k_times_d_plus_e() {
+        // n (F_i + k_i (d + c)) = K (d + e) with e = c + F_i/k_i.
+        let m = Mechanism {
+            rating: rating(),
+            count: SpringCount {
+                per_side: 2,
+                sides: 2,
+            },
+            l1: 0.3,
+            l_s: 0.4,
+            pre_extension: 0.07,
+        };
+        let d = 0.55;
+        let total = 4.0 * m.force_per_spring(d);
+        assert!((total - m.spring().stiffness * (d + m.pre_extension)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn violations_are_all_reported() {
+        let m = Mechanism {
+            rating: rating(),
+            count: SpringCount {
+                per_side: 1,
+                sides: 2,
+            },
+            l1: 0.3,
+            l_s: 0.4,
+            pre_extension: 0.0,
+        };
+        let rod = RodLimits {
+            height_limit: 0.5,
+            hardware_allowance: 0.05,
+            slack_margin: 0.005,
+        };
+        // c = −0.05: x from 0.0 (slack) to 0.45 (over-extended, over-loaded: 100 N).
+        let u = m.usage(0.05, 0.5, &rod);
+        let v = m.violations(&u, &rod);
+        assert_eq!(v, Violation::ALL.to_vec());
+        let u = m.usage(
+            0.1,
+            0.3,
+            &RodLimits {
+                height_limit: 2.0,
+                ..rod
+            },
+        );
+        assert!(m
+            .violations(
+                &u,
+                &RodLimits {
+                    height_limit: 2.0,
+                    ..rod
+                }
+            )
+            .is_empty());
+    }
+}
