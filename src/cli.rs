@@ -6,9 +6,13 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::catalog::{self, Catalog};
+use crate::design::Objective;
 use crate::design::{Design, ResolvedCompensator};
 use crate::error::{Error, InputError};
 use crate::evaluate;
+use crate::output::OutputDir;
+use crate::report::{self, RankedFile};
+use crate::search::{self, SweepSettings};
 
 const EXIT_CODES: &str = "\
 Exit codes:
@@ -36,6 +40,12 @@ pub enum Format {
     Csv,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ObjectiveArg {
+    Max,
+    Rms,
+}
+
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Static coupling torque of the design file's compensator, per payload.
@@ -45,6 +55,30 @@ pub enum Command {
         design: PathBuf,
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
+    },
+    /// Search the catalog for the springs and geometry that cancel gravity best; rank them.
+    #[command(after_help = EXIT_CODES)]
+    Sweep {
+        /// Design file (TOML).
+        design: PathBuf,
+        /// Spring catalog (default: the design file's `catalog`).
+        #[arg(long)]
+        catalog: Option<PathBuf>,
+        /// How many designs to keep (default: the design file's `search.top`).
+        #[arg(long)]
+        top: Option<usize>,
+        /// Output folder (default: output/<design name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// What goes to stdout; ranked.json and ranked.csv are always written.
+        #[arg(long, value_enum, default_value_t = Format::Table)]
+        format: Format,
+        /// Objective over poses × payloads (default: the design file's `search.objective`).
+        #[arg(long, value_enum)]
+        objective: Option<ObjectiveArg>,
+        /// Leave out invalid catalog records instead of stopping.
+        #[arg(long)]
+        skip_invalid: bool,
     },
     /// Spring catalogs.
     #[command(subcommand, after_help = EXIT_CODES)]
@@ -87,6 +121,23 @@ fn run(cli: Cli) -> Result<i32, Error> {
     match cli.command {
         Command::Evaluate { design, format } => run_evaluate(&design, format),
         Command::Catalog(CatalogCommand::Check { file }) => run_catalog_check(&file),
+        Command::Sweep {
+            design,
+            catalog,
+            top,
+            out,
+            format,
+            objective,
+            skip_invalid,
+        } => run_sweep(&SweepArgs {
+            design,
+            catalog,
+            top,
+            out,
+            format,
+            objective,
+            skip_invalid,
+        }),
     }
 }
 
@@ -182,4 +233,97 @@ pub fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Error> {
     }
     check(&v, "output")?;
     serde_json::to_string_pretty(value).map_err(|e| Error::Internal(e.to_string()))
+}
+
+struct SweepArgs {
+    design: PathBuf,
+    catalog: Option<PathBuf>,
+    top: Option<usize>,
+    out: Option<PathBuf>,
+    format: Format,
+    objective: Option<ObjectiveArg>,
+    skip_invalid: bool,
+}
+
+/// The output folder: the flag, else output/<design name>.
+pub fn output_dir(design: &Design, flag: Option<&Path>) -> Result<OutputDir, Error> {
+    let path = flag.map_or_else(|| Path::new("output").join(&design.name), Path::to_path_buf);
+    OutputDir::create(&path)
+}
+
+fn run_sweep(args: &SweepArgs) -> Result<i32, Error> {
+    use std::io::IsTerminal;
+    let design = Design::load(&args.design)?;
+    let catalog_file = catalog_path(&design, args.catalog.as_deref()).ok_or_else(|| {
+        InputError::new(
+            &design.path,
+            "catalog",
+            "no catalog: set `catalog` in the design file or pass --catalog",
+        )
+    })?;
+    let catalog = Catalog::load(&catalog_file, args.skip_invalid)?;
+    for p in &catalog.problems {
+        eprintln!(
+            "warning: skipped {}",
+            p.to_string().lines().next().unwrap_or("")
+        );
+    }
+    let top = match args.top {
+        Some(0) => return Err(InputError::flag("--top", "must be ≥ 1").into()),
+        Some(n) => n,
+        None => design.search.top,
+    };
+    let objective = match args.objective {
+        Some(ObjectiveArg::Max) => Objective::Max,
+        Some(ObjectiveArg::Rms) => Objective::Rms,
+        None => design.search.objective,
+    };
+    let out = output_dir(&design, args.out.as_deref())?;
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(catalog.parts.len() as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{prefix} [{bar:40}] {pos}/{len} parts ({eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        bar.set_prefix("sweep");
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let result = search::sweep(
+        &design,
+        &catalog,
+        SweepSettings { top, objective },
+        &|| bar.inc(1),
+        &|| false,
+    );
+    bar.finish_and_clear();
+    let file = RankedFile::new(
+        &design,
+        &catalog_file.display().to_string(),
+        objective,
+        &result,
+    );
+    let json = to_json(&file)? + "\n";
+    let csv = report::ranked_csv(&file)?;
+    out.write("ranked.json", json.as_bytes())?;
+    out.write("ranked.csv", csv.as_bytes())?;
+    match args.format {
+        Format::Table => print_stdout(&report::ranked_table(&file)),
+        Format::Json => print_stdout(&json),
+        Format::Csv => print_stdout(&csv),
+    }
+    if result.designs.is_empty() {
+        return Err(Error::NoFeasible(format!(
+            "no feasible design among {} candidates ({}); see {}",
+            result.candidates,
+            search::pruned_summary(&result.pruned),
+            out.file("ranked.json").display()
+        )));
+    }
+    eprintln!("wrote {} and ranked.csv", out.file("ranked.json").display());
+    Ok(0)
 }

@@ -13,4 +13,6 @@ pub mod evaluate;
 pub mod mechanism;
 pub mod model;
 pub mod output;
+pub mod report;
+pub mod search;
 pub mod tomlfile;

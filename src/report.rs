@@ -1,0 +1,308 @@
+//! Sweep results as people and scripts read them: the ranked table, `ranked.json` and
+//! `ranked.csv`. Units are in every column name and JSON key.
+
+use serde::Serialize;
+
+use crate::design::{Design, Objective};
+use crate::error::Error;
+use crate::search::{
+    pruned_summary, IdealDesign, PayloadResidual, PruneCounts, RankedDesign, SweepResult,
+};
+
+/// One ranked design, flat, as in `ranked.json` (`designs[]`).
+#[derive(Debug, Clone, Serialize)]
+pub struct DesignRow {
+    pub rank: usize,
+    pub vendor: String,
+    pub part_number: String,
+    pub springs_per_side: usize,
+    pub sides: usize,
+    pub stiffness_total_n_per_m: f64,
+    pub l1_m: f64,
+    pub l_s_m: f64,
+    pub pre_extension_m: f64,
+    /// c = e − F_i/k_i: the spring's extension is |AB| + c (m).
+    pub rope_offset_m: f64,
+    pub objective_nm: f64,
+    pub worst_residual_nm: f64,
+    pub worst_theta_m_deg: f64,
+    pub reduction_at_180deg_percent: f64,
+    pub extension_used_percent: f64,
+    pub load_used_percent: f64,
+    pub rod_height_m: f64,
+    /// Extension of each spring beyond its free length at θm = 180° (tuned payload): what the
+    /// fitter sets at assembly (m).
+    pub extension_at_180deg_m: f64,
+    pub extension_min_m: f64,
+    pub extension_max_m: f64,
+    pub force_max_per_spring_n: f64,
+    pub spring_rate_n_per_m: f64,
+    pub spring_initial_tension_n: f64,
+    pub spring_free_length_m: f64,
+    pub spring_max_extension_m: f64,
+    pub spring_max_load_n: f64,
+    pub outside_identified_model: bool,
+    pub residual_by_payload: Vec<PayloadResidual>,
+}
+
+impl DesignRow {
+    pub fn new(rank: usize, d: &RankedDesign, design: &Design) -> DesignRow {
+        let m = &d.mechanism;
+        let a = &d.assessment;
+        DesignRow {
+            rank,
+            vendor: d.vendor.clone(),
+            part_number: d.part_number.clone(),
+            springs_per_side: m.count.per_side,
+            sides: m.count.sides,
+            stiffness_total_n_per_m: m.stiffness(),
+            l1_m: m.l1,
+            l_s_m: m.l_s,
+            pre_extension_m: m.pre_extension,
+            rope_offset_m: m.rope_offset(),
+            objective_nm: a.objective_nm,
+            worst_residual_nm: a.worst_residual_nm,
+            worst_theta_m_deg: a.worst_theta_m_deg,
+            reduction_at_180deg_percent: a.reduction_at_180deg_percent,
+            extension_used_percent: d.usage.extension_used_percent,
+            load_used_percent: d.usage.load_used_percent,
+            rod_height_m: d.usage.rod_height_m,
+            extension_at_180deg_m: d.extension_at_180deg_m,
+            extension_min_m: d.usage.extension_min_m,
+            extension_max_m: d.usage.extension_max_m,
+            force_max_per_spring_n: d.usage.force_max_n,
+            spring_rate_n_per_m: m.rating.rate,
+            spring_initial_tension_n: m.rating.initial_tension,
+            spring_free_length_m: m.rating.free_length,
+            spring_max_extension_m: m.rating.max_extension,
+            spring_max_load_n: m.rating.max_load,
+            outside_identified_model: design.outside_identified_model(m.l1),
+            residual_by_payload: a.residual_by_payload.clone(),
+        }
+    }
+}
+
+/// The reference row: the ideal continuous design.
+#[derive(Debug, Clone, Serialize)]
+pub struct IdealRow {
+    pub stiffness_total_n_per_m: f64,
+    pub l1_m: f64,
+    pub l_s_m: f64,
+    pub pre_extension_m: f64,
+    pub objective_nm: f64,
+    pub worst_residual_nm: f64,
+    pub worst_theta_m_deg: f64,
+    pub reduction_at_180deg_percent: f64,
+    pub residual_by_payload: Vec<PayloadResidual>,
+}
+
+impl From<&IdealDesign> for IdealRow {
+    fn from(i: &IdealDesign) -> Self {
+        let a = &i.assessment;
+        IdealRow {
+            stiffness_total_n_per_m: i.stiffness,
+            l1_m: i.geometry.l1,
+            l_s_m: i.geometry.l_s,
+            pre_extension_m: i.geometry.pre_extension,
+            objective_nm: a.objective_nm,
+            worst_residual_nm: a.worst_residual_nm,
+            worst_theta_m_deg: a.worst_theta_m_deg,
+            reduction_at_180deg_percent: a.reduction_at_180deg_percent,
+            residual_by_payload: a.residual_by_payload.clone(),
+        }
+    }
+}
+
+/// `ranked.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct RankedFile {
+    pub design: String,
+    pub catalog: String,
+    pub objective: Objective,
+    pub pose_range_deg: [f64; 2],
+    pub pose_step_deg: f64,
+    pub candidates: usize,
+    pub feasible: usize,
+    pub designs: Vec<DesignRow>,
+    pub pruned: PruneCounts,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ideal_reference: Option<IdealRow>,
+}
+
+impl RankedFile {
+    pub fn new(
+        design: &Design,
+        catalog: &str,
+        objective: Objective,
+        r: &SweepResult,
+    ) -> RankedFile {
+        RankedFile {
+            design: design.name.clone(),
+            catalog: catalog.to_string(),
+            objective,
+            pose_range_deg: [design.poses.from_deg, design.poses.to_deg],
+            pose_step_deg: design.poses.step_deg,
+            candidates: r.candidates,
+            feasible: r.feasible,
+            designs: r
+                .designs
+                .iter()
+                .enumerate()
+                .map(|(i, d)| DesignRow::new(i + 1, d, design))
+                .collect(),
+            pruned: r.pruned.clone(),
+            ideal_reference: r.ideal.as_ref().map(IdealRow::from),
+        }
+    }
+}
+
+/// `ranked.csv`: one row per design, the per-payload residuals as extra columns.
+pub fn ranked_csv(f: &RankedFile) -> Result<String, Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header: Vec<String> = [
+        "rank",
+        "vendor",
+        "part_number",
+        "springs_per_side",
+        "sides",
+        "stiffness_total_n_per_m",
+        "l1_m",
+        "l_s_m",
+        "pre_extension_m",
+        "rope_offset_m",
+        "objective_nm",
+        "worst_residual_nm",
+        "worst_theta_m_deg",
+        "reduction_at_180deg_percent",
+        "extension_used_percent",
+        "load_used_percent",
+        "rod_height_m",
+        "extension_at_180deg_m",
+        "force_max_per_spring_n",
+    ]
+    .map(String::from)
+    .to_vec();
+    if let Some(d) = f.designs.first() {
+        for p in &d.residual_by_payload {
+            header.push(format!("worst_residual_{}kg_nm", p.mass_kg));
+        }
+    }
+    let csv_err = |e: csv::Error| Error::Internal(e.to_string());
+    w.write_record(&header).map_err(csv_err)?;
+    for d in &f.designs {
+        let mut row = vec![
+            d.rank.to_string(),
+            d.vendor.clone(),
+            d.part_number.clone(),
+            d.springs_per_side.to_string(),
+            d.sides.to_string(),
+            d.stiffness_total_n_per_m.to_string(),
+            d.l1_m.to_string(),
+            d.l_s_m.to_string(),
+            d.pre_extension_m.to_string(),
+            d.rope_offset_m.to_string(),
+            d.objective_nm.to_string(),
+            d.worst_residual_nm.to_string(),
+            d.worst_theta_m_deg.to_string(),
+            d.reduction_at_180deg_percent.to_string(),
+            d.extension_used_percent.to_string(),
+            d.load_used_percent.to_string(),
+            d.rod_height_m.to_string(),
+            d.extension_at_180deg_m.to_string(),
+            d.force_max_per_spring_n.to_string(),
+        ];
+        row.extend(
+            d.residual_by_payload
+                .iter()
+                .map(|p| p.worst_residual_nm.to_string()),
+        );
+        w.write_record(&row).map_err(csv_err)?;
+    }
+    let bytes = w.into_inner().map_err(|e| Error::Internal(e.to_string()))?;
+    String::from_utf8(bytes).map_err(|e| Error::Internal(e.to_string()))
+}
+
+/// The ranked table for people.
+pub fn ranked_table(f: &RankedFile) -> String {
+    let mut s = format!(
+        "design {} — {} candidates, {} feasible, objective: {} |Γcoup| over {}°–{}°\n",
+        f.design,
+        f.candidates,
+        f.feasible,
+        match f.objective {
+            Objective::Max => "worst",
+            Objective::Rms => "RMS",
+        },
+        f.pose_range_deg[0],
+        f.pose_range_deg[1],
+    );
+    s += &format!(
+        "{:>4} {:<13} {:<12} {:>5} {:>8} {:>6} {:>6} {:>7} {:>8} {:>6} {:>7} {:>6} {:>6} {:>6}\n",
+        "rank",
+        "vendor",
+        "part",
+        "n/sd",
+        "K",
+        "l1",
+        "l_s",
+        "e",
+        "worst|Γ|",
+        "at θm",
+        "red@180",
+        "ext",
+        "load",
+        "rod"
+    );
+    s += &format!(
+        "{:>4} {:<13} {:<12} {:>5} {:>8} {:>6} {:>6} {:>7} {:>8} {:>6} {:>7} {:>6} {:>6} {:>6}\n",
+        "", "", "", "", "(N/m)", "(m)", "(m)", "(mm)", "(N·m)", "(deg)", "(%)", "(%)", "(%)", "(m)"
+    );
+    for d in &f.designs {
+        s += &format!(
+            "{:>4} {:<13} {:<12} {:>5} {:>8.1} {:>6.3} {:>6.3} {:>7.1} {:>8.4} {:>6.0} {:>7.2} {:>6.1} {:>6.1} {:>6.3}{}\n",
+            d.rank,
+            truncate(&d.vendor, 13),
+            truncate(&d.part_number, 12),
+            d.springs_per_side,
+            d.stiffness_total_n_per_m,
+            d.l1_m,
+            d.l_s_m,
+            d.pre_extension_m * 1e3,
+            d.worst_residual_nm,
+            d.worst_theta_m_deg,
+            d.reduction_at_180deg_percent,
+            d.extension_used_percent,
+            d.load_used_percent,
+            d.rod_height_m,
+            if d.outside_identified_model { "  *" } else { "" },
+        );
+    }
+    if let Some(i) = &f.ideal_reference {
+        s += &format!(
+            "{:>4} {:<26} {:>5} {:>8.1} {:>6.3} {:>6.3} {:>7.1} {:>8.4} {:>6.0} {:>7.2}\n",
+            "ref",
+            "ideal continuous spring",
+            "-",
+            i.stiffness_total_n_per_m,
+            i.l1_m,
+            i.l_s_m,
+            i.pre_extension_m * 1e3,
+            i.worst_residual_nm,
+            i.worst_theta_m_deg,
+            i.reduction_at_180deg_percent,
+        );
+    }
+    if f.designs.iter().any(|d| d.outside_identified_model) {
+        s += "* l1 far from where the lumped masses were identified: the model is extrapolated\n";
+    }
+    s += &format!("pruned: {}\n", pruned_summary(&f.pruned));
+    s
+}
+
+fn truncate(s: &str, n: usize) -> String {
+    if s.chars().count() <= n {
+        s.to_string()
+    } else {
+        s.chars().take(n - 1).chain(std::iter::once('…')).collect()
+    }
+}

@@ -1,0 +1,117 @@
+//! The independent full-grid assessment of one compensator: the flexible statics at every pose
+//! for every payload, the objective, and (for real springs) the constraints with the link's
+//! deflection included. The sweep ranks on this; tests re-run it to check every ranked design.
+
+use std::f64::consts::PI;
+
+use serde::Serialize;
+
+use crate::design::{Design, Objective};
+use crate::mechanism::{Mechanism, Usage, Violation};
+use crate::model::{Arm, NoConvergence, Spring};
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PayloadResidual {
+    pub mass_kg: f64,
+    pub worst_residual_nm: f64,
+    pub worst_theta_m_deg: f64,
+}
+
+/// Everything the ranking and the report need about one compensator.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assessment {
+    /// The weighted objective on the full grid (N·m).
+    pub objective_nm: f64,
+    /// Worst |Γcoup| over the weighted payloads and its pose.
+    pub worst_residual_nm: f64,
+    pub worst_theta_m_deg: f64,
+    /// Reduction at θm = 180° for the tuned payload (%).
+    pub reduction_at_180deg_percent: f64,
+    pub residual_by_payload: Vec<PayloadResidual>,
+    /// Rope length |AB| range over all payloads and poses, deflection included (m).
+    pub rope_range_m: (f64, f64),
+    /// |AB| at θm = 180° with the tuned payload (m).
+    pub rope_at_180deg_m: f64,
+}
+
+/// How the real springs fare on top of the statics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpringCheck {
+    pub usage: Usage,
+    pub extension_at_180deg_m: f64,
+    pub violations: Vec<Violation>,
+}
+
+/// Full-grid statics of `spring` for every payload of the design.
+pub fn assess(
+    design: &Design,
+    spring: Spring,
+    objective: Objective,
+) -> Result<Assessment, NoConvergence> {
+    let grid = design.poses.grid();
+    let mut by_payload = Vec::with_capacity(design.payloads.len());
+    let (mut worst, mut worst_theta) = (-1.0f64, grid.start);
+    let (mut weighted_max, mut sum_sq, mut count) = (0.0f64, 0.0, 0usize);
+    let (mut rope_lo, mut rope_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut reduction = f64::NAN;
+    let mut rope_at_180 = f64::NAN;
+    for p in &design.payloads {
+        let arm = Arm::new(&design.link, design.gravity, p.mass, spring);
+        let (mut pw, mut pw_theta) = (-1.0f64, grid.start);
+        arm.for_each_static(&grid, |s| {
+            let g = s.gamma_coup.abs();
+            if g > pw {
+                pw = g;
+                pw_theta = s.theta_m;
+            }
+            if p.weight > 0.0 {
+                weighted_max = weighted_max.max(p.weight * g);
+                sum_sq += (p.weight * g).powi(2);
+                count += 1;
+            }
+            let d = spring.length_ab(s.theta_a);
+            rope_lo = rope_lo.min(d);
+            rope_hi = rope_hi.max(d);
+        })?;
+        if p.weight > 0.0 && pw > worst {
+            worst = pw;
+            worst_theta = pw_theta;
+        }
+        if p.tuned {
+            let with = arm.solve_static(PI, None)?;
+            let without = arm
+                .with_spring(Spring::none(spring.l1))
+                .solve_static(PI, None)?;
+            reduction = 100.0 * (1.0 - with.gamma_coup.abs() / without.gamma_coup.abs());
+            rope_at_180 = spring.length_ab(with.theta_a);
+        }
+        by_payload.push(PayloadResidual {
+            mass_kg: p.mass,
+            worst_residual_nm: pw,
+            worst_theta_m_deg: pw_theta.to_degrees(),
+        });
+    }
+    Ok(Assessment {
+        objective_nm: match objective {
+            Objective::Max => weighted_max,
+            Objective::Rms => (sum_sq / count.max(1) as f64).sqrt(),
+        },
+        worst_residual_nm: worst,
+        worst_theta_m_deg: worst_theta.to_degrees(),
+        reduction_at_180deg_percent: reduction,
+        residual_by_payload: by_payload,
+        rope_range_m: (rope_lo, rope_hi),
+        rope_at_180deg_m: rope_at_180,
+    })
+}
+
+/// The real springs' usage and violations over the assessed rope range.
+pub fn check_springs(design: &Design, mechanism: &Mechanism, a: &Assessment) -> SpringCheck {
+    let rod = design.rod_limits();
+    let usage = mechanism.usage(a.rope_range_m.0, a.rope_range_m.1, &rod);
+    SpringCheck {
+        violations: mechanism.violations(&usage, &rod),
+        extension_at_180deg_m: mechanism.extension(a.rope_at_180deg_m),
+        usage,
+    }
+}

@@ -1,0 +1,148 @@
+//! The reference row: the ideal continuous design (total stiffness free, no initial tension, no
+//! rating limits), what a custom-wound spring would achieve. Convex stage: for a fixed geometry
+//! the rigid torque is linear in K and in the preload K e, an exact LP; then Nelder–Mead on the
+//! flexible statics over (K, l1, l_s, e).
+
+use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
+use argmin::solver::neldermead::NelderMead;
+
+use super::assess::{assess, Assessment};
+use super::candidate::{linspace, rope_rigid, SearchContext};
+use super::convex::Residuals;
+use super::objective::{rigid_rope_range, Geometry};
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdealDesign {
+    /// K (N/m).
+    pub stiffness: f64,
+    pub geometry: Geometry,
+    pub assessment: Assessment,
+}
+
+struct Problem<'c, 'a> {
+    ctx: &'c SearchContext<'a>,
+}
+
+impl Problem<'_, '_> {
+    /// [K/1000, l1, l_s, e] → (K, geometry inside bounds and never slack), penalty.
+    fn decode(&self, p: &[f64]) -> (f64, Geometry, f64) {
+        let b = &self.ctx.design.search;
+        let k = (p[0] * 1e3).max(1.0);
+        let l1 = p[1].clamp(b.l1.0, b.l1.1);
+        let l_s = p[2].clamp(b.l_s.0, b.l_s.1);
+        let (rope_lo, _) = rigid_rope_range(l1, l_s, &self.ctx.coarse.grid);
+        let e_min = self.ctx.rod.slack_margin + super::candidate::DEFLECTION_BUFFER - rope_lo;
+        let e = p[3].max(e_min);
+        let penalty = 1e3
+            * ((p[1] - l1).abs()
+                + (p[2] - l_s).abs()
+                + (p[3] - e).abs()
+                + (p[0] * 1e3 - k).abs() * 1e-3);
+        (
+            k,
+            Geometry {
+                l1,
+                l_s,
+                pre_extension: e,
+            },
+            penalty,
+        )
+    }
+}
+
+impl CostFunction for Problem<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, p: &Self::Param) -> Result<f64, ArgminError> {
+        let (k, g, penalty) = self.decode(p);
+        Ok(match self.ctx.coarse.score(g.spring(k)) {
+            Ok(s) => s.value + penalty,
+            Err(_) => 1e6 + penalty,
+        })
+    }
+}
+
+/// Best rigid LP over a geometry grid: variables (K, K e, t).
+fn convex_start(ctx: &SearchContext) -> Option<(f64, Geometry)> {
+    let b = &ctx.design.search;
+    let payloads = &ctx.coarse.payloads;
+    let margin = ctx.rod.slack_margin;
+    let mut best: Option<(f64, f64, Geometry)> = None;
+    for l1 in linspace(b.l1.0, b.l1.1, 6) {
+        for l_s in linspace(b.l_s.0, b.l_s.1, 6) {
+            let mut res = Residuals::new(2);
+            for p in payloads {
+                let g = ctx.gravity_moment(p.mass);
+                for th in ctx.lp_grid.iter() {
+                    let c = p.weight * th.cos();
+                    let d = rope_rigid(l1, l_s, th);
+                    res.push(&[-c * l1 * l_s, -c * l1 * l_s / d], c * g);
+                }
+            }
+            let mut prog = res.program(ctx.objective);
+            let (rope_lo, _) = rigid_rope_range(l1, l_s, &ctx.lp_grid);
+            prog.le(&[-1.0, 0.0, 0.0], -1.0); // K ≥ 1 N/m
+            prog.le(&[margin - rope_lo, -1.0, 0.0], 0.0); // K e ≥ K (margin − d_min): never slack
+            let Ok(z) = prog.solve() else { continue };
+            let value = z[2];
+            if best.is_none_or(|(v, _, _)| value < v) {
+                let geometry = Geometry {
+                    l1,
+                    l_s,
+                    pre_extension: z[1] / z[0],
+                };
+                best = Some((value, z[0], geometry));
+            }
+        }
+    }
+    best.map(|(_, k, g)| (k, g))
+}
+
+/// The ideal continuous design, or `None` if no optimiser converged. `seeds` (K, geometry) are
+/// extra starting points, e.g. the best catalog designs: each is admissible here too (no initial
+/// tension only loosens the slack limit), so the reference is never worse than them.
+pub fn ideal_design(ctx: &SearchContext, seeds: &[(f64, Geometry)]) -> Option<IdealDesign> {
+    let problem = Problem { ctx };
+    let starts = convex_start(ctx).into_iter().chain(seeds.iter().copied());
+    let mut best: Option<(Vec<f64>, f64)> = None;
+    for (k0, g0) in starts {
+        let mut p = vec![k0 / 1e3, g0.l1, g0.l_s, g0.pre_extension];
+        let mut value = f64::INFINITY;
+        for scale in [1.0, 0.3] {
+            let Some((q, v)) = nelder_mead(&problem, &p, scale) else {
+                continue;
+            };
+            if v <= value {
+                (p, value) = (q, v);
+            }
+        }
+        if best.as_ref().is_none_or(|(_, bv)| value < *bv) {
+            best = Some((p, value));
+        }
+    }
+    let (p, _) = best?;
+    let (k, geometry, _) = problem.decode(&p);
+    let assessment = assess(ctx.design, geometry.spring(k), ctx.objective).ok()?;
+    Some(IdealDesign {
+        stiffness: k,
+        geometry,
+        assessment,
+    })
+}
+
+fn nelder_mead(problem: &Problem, p0: &[f64], scale: f64) -> Option<(Vec<f64>, f64)> {
+    let mut simplex = vec![p0.to_vec()];
+    for (i, h) in [0.05 * p0[0], 0.03, 0.03, 0.01].into_iter().enumerate() {
+        let mut v = p0.to_vec();
+        v[i] += h * scale;
+        simplex.push(v);
+    }
+    let solver = NelderMead::new(simplex).with_sd_tolerance(1e-7).ok()?;
+    let result = Executor::new(Problem { ctx: problem.ctx }, solver)
+        .configure(|s| s.max_iters(400))
+        .run()
+        .ok()?;
+    let state = result.state();
+    Some((state.get_best_param()?.clone(), state.get_best_cost()))
+}

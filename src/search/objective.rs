@@ -1,0 +1,152 @@
+//! What the search minimises: the weighted residual coupling torque over poses × payloads, from
+//! the flexible statics (MODEL.md, "Statics"), with the rope range the springs must cover.
+
+use crate::design::{Design, Objective};
+use crate::model::{Arm, NoConvergence, PoseGrid, Spring};
+
+/// One payload in the objective.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WeightedPayload {
+    pub mass: f64,
+    pub weight: f64,
+}
+
+/// The search variables: where the spring attaches and how far it is pre-extended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Geometry {
+    /// l1 (m).
+    pub l1: f64,
+    /// l_s (m).
+    pub l_s: f64,
+    /// e (m).
+    pub pre_extension: f64,
+}
+
+impl Geometry {
+    pub fn spring(&self, stiffness: f64) -> Spring {
+        Spring {
+            stiffness,
+            l1: self.l1,
+            l_s: self.l_s,
+            pre_extension: self.pre_extension,
+        }
+    }
+}
+
+/// The objective and the rope range at one design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Score {
+    /// Worst weighted |Γcoup| (max) or weighted RMS (rms), N·m.
+    pub value: f64,
+    /// Shortest and longest |AB| over poses × payloads, deflection included (m).
+    pub rope_min: f64,
+    pub rope_max: f64,
+}
+
+/// Evaluates designs on a fixed pose grid and payload set.
+#[derive(Debug, Clone)]
+pub struct Evaluator<'a> {
+    pub design: &'a Design,
+    pub payloads: Vec<WeightedPayload>,
+    pub grid: PoseGrid,
+    pub objective: Objective,
+}
+
+impl<'a> Evaluator<'a> {
+    /// The payloads with a non-zero weight, on `grid`.
+    pub fn new(design: &'a Design, grid: PoseGrid, objective: Objective) -> Evaluator<'a> {
+        let payloads = design
+            .payloads
+            .iter()
+            .filter(|p| p.weight > 0.0)
+            .map(|p| WeightedPayload {
+                mass: p.mass,
+                weight: p.weight,
+            })
+            .collect();
+        Evaluator {
+            design,
+            payloads,
+            grid,
+            objective,
+        }
+    }
+
+    pub fn arm(&self, mass: f64, spring: Spring) -> Arm {
+        Arm::new(&self.design.link, self.design.gravity, mass, spring)
+    }
+
+    /// Flexible statics at every pose for every weighted payload.
+    pub fn score(&self, spring: Spring) -> Result<Score, NoConvergence> {
+        let mut worst: f64 = 0.0;
+        let mut sum_sq = 0.0;
+        let mut count = 0usize;
+        let mut rope_min = f64::INFINITY;
+        let mut rope_max = f64::NEG_INFINITY;
+        for p in &self.payloads {
+            let arm = self.arm(p.mass, spring);
+            arm.for_each_static(&self.grid, |s| {
+                let r = p.weight * s.gamma_coup;
+                worst = worst.max(r.abs());
+                sum_sq += r * r;
+                count += 1;
+                let d = spring.length_ab(s.theta_a);
+                rope_min = rope_min.min(d);
+                rope_max = rope_max.max(d);
+            })?;
+        }
+        let value = match self.objective {
+            Objective::Max => worst,
+            Objective::Rms => (sum_sq / count.max(1) as f64).sqrt(),
+        };
+        Ok(Score {
+            value,
+            rope_min,
+            rope_max,
+        })
+    }
+}
+
+/// |AB| range over a pose range for a rigid link (θa = θm): d² = l1² + l_s² − 2 l1 l_s sin θ,
+/// so the extremes sit where sin θ is largest and smallest on the range.
+pub fn rigid_rope_range(l1: f64, l_s: f64, grid: &PoseGrid) -> (f64, f64) {
+    let (lo, hi) = sin_range(grid.start, grid.end);
+    let d = |s: f64| (l1 * l1 + l_s * l_s - 2.0 * l1 * l_s * s).max(0.0).sqrt();
+    (d(hi), d(lo))
+}
+
+/// min and max of sin θ over [a, b] (rad, a ≤ b).
+pub fn sin_range(a: f64, b: f64) -> (f64, f64) {
+    use std::f64::consts::{FRAC_PI_2, TAU};
+    let mut lo = a.sin().min(b.sin());
+    let mut hi = a.sin().max(b.sin());
+    // Is some θ ≡ π/2 (max) or 3π/2 (min) inside [a, b]?
+    let contains = |phase: f64| {
+        let k = ((a - phase) / TAU).ceil();
+        phase + k * TAU <= b
+    };
+    if contains(FRAC_PI_2) {
+        hi = 1.0;
+    }
+    if contains(3.0 * FRAC_PI_2) {
+        lo = -1.0;
+    }
+    (lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sin_range_finds_interior_extremes() {
+        let r = |a: f64, b: f64| sin_range(a.to_radians(), b.to_radians());
+        let (lo, hi) = r(90.0, 270.0);
+        assert!((lo + 1.0).abs() < 1e-12 && (hi - 1.0).abs() < 1e-12);
+        let (lo, hi) = r(100.0, 200.0);
+        assert!((hi - 100f64.to_radians().sin()).abs() < 1e-12);
+        assert!((lo - 200f64.to_radians().sin()).abs() < 1e-12);
+        let (lo, hi) = r(0.0, 360.0);
+        assert_eq!((lo, hi), (-1.0, 1.0));
+    }
+}

@@ -1,0 +1,138 @@
+//! The refinement: Nelder–Mead (argmin) on the flexible statics over (l1, l_s, e), starting from
+//! the convex stage. Bounds and spring limits are enforced by construction: e is searched as a
+//! fraction s ∈ [0, 1] of the window of pre-extensions that keep the springs within rating.
+
+use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
+use argmin::solver::neldermead::NelderMead;
+
+use crate::mechanism::SpringRating;
+
+use super::candidate::{PreExtensionWindow, SearchContext, DEFLECTION_BUFFER};
+use super::objective::{rigid_rope_range, Geometry};
+
+/// Added to the cost of points outside the bounds, per metre (or unit of s) outside (N·m).
+const PENALTY: f64 = 1e3;
+/// Cost of a geometry with no admissible pre-extension or where the statics fail (N·m).
+const INFEASIBLE: f64 = 1e6;
+const MAX_ITERATIONS: u64 = 160;
+
+/// The refined design and its coarse-grid objective.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Refinement {
+    pub geometry: Geometry,
+    pub value: f64,
+}
+
+#[derive(Clone, Copy)]
+struct Problem<'c, 'a> {
+    ctx: &'c SearchContext<'a>,
+    rating: SpringRating,
+    stiffness: f64,
+}
+
+impl Problem<'_, '_> {
+    /// Parameters [l1, l_s, s] → geometry (inside the bounds and the window) and the penalty
+    /// for having had to clamp; `None` when no pre-extension is admissible there.
+    fn decode(&self, p: &[f64]) -> (Option<Geometry>, f64) {
+        let b = &self.ctx.design.search;
+        let l1 = p[0].clamp(b.l1.0, b.l1.1);
+        let l_s = p[1].clamp(b.l_s.0, b.l_s.1);
+        let s = p[2].clamp(0.0, 1.0);
+        let penalty = PENALTY * ((p[0] - l1).abs() + (p[1] - l_s).abs() + (p[2] - s).abs());
+        let rope = rigid_rope_range(l1, l_s, &self.ctx.coarse.grid);
+        let w = PreExtensionWindow::new(&self.rating, &self.ctx.rod, l_s, rope, DEFLECTION_BUFFER);
+        if !w.is_open() {
+            return (None, penalty + PENALTY * (w.lo - w.hi));
+        }
+        let geometry = Geometry {
+            l1,
+            l_s,
+            pre_extension: w.lo + s * w.width(),
+        };
+        (Some(geometry), penalty)
+    }
+
+    /// Where a geometry sits in its window: the inverse of `decode` for s.
+    fn encode(&self, g: &Geometry) -> [f64; 3] {
+        let rope = rigid_rope_range(g.l1, g.l_s, &self.ctx.coarse.grid);
+        let w =
+            PreExtensionWindow::new(&self.rating, &self.ctx.rod, g.l_s, rope, DEFLECTION_BUFFER);
+        let s = if w.width() > 0.0 {
+            ((g.pre_extension - w.lo) / w.width()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        [g.l1, g.l_s, s]
+    }
+}
+
+impl CostFunction for Problem<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, p: &Self::Param) -> Result<f64, ArgminError> {
+        let (geometry, penalty) = self.decode(p);
+        let Some(g) = geometry else {
+            return Ok(INFEASIBLE + penalty);
+        };
+        Ok(match self.ctx.coarse.score(g.spring(self.stiffness)) {
+            Ok(score) => score.value + penalty,
+            Err(_) => INFEASIBLE + penalty,
+        })
+    }
+}
+
+/// Refine from `start`: Nelder–Mead, then once more from its best point with a fresh simplex
+/// (a restart guards against the simplex collapsing early); `None` if the optimiser fails or
+/// ends where nothing is admissible.
+pub fn refine(
+    ctx: &SearchContext,
+    rating: &SpringRating,
+    stiffness: f64,
+    start: Geometry,
+) -> Option<Refinement> {
+    let problem = Problem {
+        ctx,
+        rating: *rating,
+        stiffness,
+    };
+    let mut p = problem.encode(&start).to_vec();
+    let mut value = f64::INFINITY;
+    for scale in [1.0, 0.3] {
+        let (best, cost) = nelder_mead(&problem, &p, scale)?;
+        if cost <= value {
+            p = best;
+            value = cost;
+        }
+    }
+    let (geometry, _) = problem.decode(&p);
+    let geometry = geometry?;
+    (value < INFINITY_COST).then_some(Refinement { geometry, value })
+}
+
+const INFINITY_COST: f64 = INFEASIBLE;
+
+/// One Nelder–Mead run from `p0` with an initial simplex of `scale` × (3 cm, 3 cm, 0.2).
+fn nelder_mead(problem: &Problem, p0: &[f64], scale: f64) -> Option<(Vec<f64>, f64)> {
+    let b = &problem.ctx.design.search;
+    // Steps pointing inwards, so the first simplex stays inside the bounds.
+    let steps = [0.03 * scale, 0.03 * scale, 0.2 * scale];
+    let upper = [b.l1.1, b.l_s.1, 1.0];
+    let mut simplex = vec![p0.to_vec()];
+    for i in 0..3 {
+        let mut v = p0.to_vec();
+        v[i] += if p0[i] + steps[i] <= upper[i] {
+            steps[i]
+        } else {
+            -steps[i]
+        };
+        simplex.push(v);
+    }
+    let solver = NelderMead::new(simplex).with_sd_tolerance(1e-6).ok()?;
+    let result = Executor::new(Problem { ..*problem }, solver)
+        .configure(|s| s.max_iters(MAX_ITERATIONS))
+        .run()
+        .ok()?;
+    let state = result.state();
+    Some((state.get_best_param()?.clone(), state.get_best_cost()))
+}
