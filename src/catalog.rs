@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::error::{Error, InputError, Location};
+use crate::error::{Error, InputError};
 use crate::mechanism::SpringRating;
 use crate::tomlfile::TomlSource;
 
@@ -126,10 +126,7 @@ impl Catalog {
                                     part.part_number, part.vendor
                                 ),
                             )
-                            .at(Some(Location::from_span(
-                                &src.text,
-                                rec.span().start..rec.span().start,
-                            ))),
+                            .at(Some(src.location(rec.span().start..rec.span().start))),
                         );
                     }
                 }
@@ -153,7 +150,7 @@ impl Catalog {
 
 fn validate(src: &TomlSource, i: usize, rec: &S<RawSpring>) -> Result<SpringPart, InputError> {
     let r = rec.get_ref();
-    let header = Location::from_span(&src.text, rec.span().start..rec.span().start);
+    let header_span = rec.span().start..rec.span().start;
     let part_number = r
         .part_number
         .as_ref()
@@ -162,7 +159,7 @@ fn validate(src: &TomlSource, i: usize, rec: &S<RawSpring>) -> Result<SpringPart
         .clone()
         .unwrap_or_else(|| format!("record {}", i + 1));
     let err_at = |key: &str, span: Option<std::ops::Range<usize>>, msg: String| {
-        let loc = span.map_or(header.clone(), |s| Location::from_span(&src.text, s));
+        let loc = src.location(span.unwrap_or(header_span.clone()));
         InputError::new(
             &src.path,
             format!("spring[{i}].{key}"),
@@ -251,7 +248,7 @@ fn validate(src: &TomlSource, i: usize, rec: &S<RawSpring>) -> Result<SpringPart
         material: r.material.clone(),
         source: r.source.clone(),
         consistency_note: r.consistency_note.clone(),
-        line: header.line,
+        line: src.line_of(header_span.start),
     })
 }
 

@@ -30,8 +30,19 @@ impl Location {
     pub fn from_span(src: &str, span: std::ops::Range<usize>) -> Location {
         let start = span.start.min(src.len());
         let line_start = src[..start].rfind('\n').map_or(0, |i| i + 1);
-        let line_end = src[start..].find('\n').map_or(src.len(), |i| start + i);
         let line = src[..start].matches('\n').count() + 1;
+        Location::in_line(src, line_start, line, span)
+    }
+
+    /// The location of `span` given where its line starts and its number.
+    pub fn in_line(
+        src: &str,
+        line_start: usize,
+        line: usize,
+        span: std::ops::Range<usize>,
+    ) -> Location {
+        let start = span.start.min(src.len());
+        let line_end = src[start..].find('\n').map_or(src.len(), |i| start + i);
         let column = src[line_start..start].chars().count() + 1;
         let end = span.end.clamp(start, line_end);
         Location {

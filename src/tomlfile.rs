@@ -12,6 +12,8 @@ use crate::error::{Error, InputError, Location};
 pub struct TomlSource {
     pub path: PathBuf,
     pub text: String,
+    /// Byte offsets of line starts, built on first use (catalogs have 100,000s of records).
+    line_starts: std::sync::OnceLock<Vec<usize>>,
 }
 
 /// Input files larger than this are refused up front (a catalog of 100,000 springs is ~40 MB).
@@ -40,6 +42,7 @@ impl TomlSource {
         Ok(TomlSource {
             path: path.to_path_buf(),
             text,
+            line_starts: Default::default(),
         })
     }
 
@@ -47,7 +50,25 @@ impl TomlSource {
         TomlSource {
             path: path.to_path_buf(),
             text: text.to_string(),
+            line_starts: Default::default(),
         }
+    }
+
+    /// Line, column and text of a byte span, in O(log n).
+    pub fn location(&self, span: std::ops::Range<usize>) -> Location {
+        let starts = self.line_starts.get_or_init(|| {
+            std::iter::once(0)
+                .chain(self.text.match_indices('\n').map(|(i, _)| i + 1))
+                .collect()
+        });
+        let start = span.start.min(self.text.len());
+        let line = starts.partition_point(|&s| s <= start);
+        Location::in_line(&self.text, starts[line - 1], line, span)
+    }
+
+    /// The 1-based line holding byte `offset`.
+    pub fn line_of(&self, offset: usize) -> usize {
+        self.location(offset..offset).line
     }
 
     /// Deserialize the whole file, turning toml's errors into one-line [`InputError`]s.
@@ -67,7 +88,7 @@ impl TomlSource {
         } else if let Some(field) = backticked(&message, "unknown field") {
             key = join(&self.table_at(span.start), &field);
         }
-        InputError::new(&self.path, key, message).at(Some(Location::from_span(&self.text, span)))
+        InputError::new(&self.path, key, message).at(Some(self.location(span)))
     }
 
     /// An error about a value we hold with its span.
@@ -77,8 +98,7 @@ impl TomlSource {
         value: &Spanned<T>,
         message: impl Into<String>,
     ) -> InputError {
-        InputError::new(&self.path, key, message)
-            .at(Some(Location::from_span(&self.text, value.span())))
+        InputError::new(&self.path, key, message).at(Some(self.location(value.span())))
     }
 
     /// An error about a key with no span (a missing optional table, a cross-field rule).

@@ -261,3 +261,36 @@ fn lumped_masses_follow_the_rule() {
     assert!((m.m_lg2 - 0.040).abs() < 1e-15 && (m.m_la2 - 0.016).abs() < 1e-15);
     assert_eq!((m.m_la1, m.m_lg1), (0.117, 0.137));
 }
+
+/// Newton's early stop (quadratic convergence observed) leaves an error below 1e-12 rad: more
+/// iterations from the returned point do not move it.
+#[test]
+fn newton_early_stop_is_converged_to_1e12() {
+    let mut rng = Rng(21);
+    for _ in 0..2000 {
+        let arm = Arm::new(
+            &table1_link(),
+            G,
+            rng.uniform(0.2, 5.0),
+            random_spring(&mut rng),
+        );
+        let th = rng.uniform(0.0, 2.0 * PI);
+        let s = arm.solve_static(th, None).unwrap();
+        // Restart from the solution with a perturbation of 1e-5 rad: Newton converges again to
+        // (nearly) the same point; the two agree to 1e-12.
+        let again = arm
+            .solve_static(th, Some((s.theta_t + 1e-5, s.theta_a - 1e-5)))
+            .unwrap();
+        assert!(
+            (again.theta_t - s.theta_t).abs() < 1e-12,
+            "θt {} vs {}",
+            again.theta_t,
+            s.theta_t
+        );
+        assert!((again.theta_a - s.theta_a).abs() < 1e-12);
+        let theta_t = th + rng.uniform(-0.1, 0.1);
+        let d = arm.solve_loop(th, theta_t, th).unwrap();
+        let d2 = arm.solve_loop(th, theta_t, d.theta_a + 1e-5).unwrap();
+        assert!((d.theta_a - d2.theta_a).abs() < 1e-12);
+    }
+}

@@ -19,6 +19,22 @@ pub struct NoConvergence {
     pub theta_m: f64,
 }
 
+/// Has Newton converged to [`NEWTON_TOL`] after a step of `size` that followed one of
+/// `previous`? Either the step itself is below the tolerance, or convergence is visibly
+/// quadratic (e_{k+1} ≈ C e_k², C estimated from the last two steps) and the error left after
+/// this step, C·size², is a hundred times below it.
+#[inline]
+fn converged(size: f64, previous: f64) -> bool {
+    if size < NEWTON_TOL {
+        return true;
+    }
+    if !previous.is_finite() {
+        return false;
+    }
+    let c = size / (previous * previous);
+    size < 1e-3 * previous && c * size * size < 1e-2 * NEWTON_TOL
+}
+
 /// Everything the loop determines at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoopState {
@@ -35,14 +51,16 @@ impl Arm {
     /// Residual of (7) given θa, with θ̈t, Γcoup, Γa from (2), (A), (B); also returns its
     /// derivative in θa and the intermediate quantities.
     #[inline]
+    /// `pose` is (θm, sin θm, cos θm).
     fn loop_residual(
         &self,
-        theta_m: f64,
+        pose: (f64, f64, f64),
         theta_t: f64,
         cos_t: f64,
         theta_a: f64,
     ) -> (f64, f64, LoopState) {
-        let (f, df) = self.spring.effective_force(theta_m, theta_a);
+        let (theta_m, sin_m, cos_m) = pose;
+        let (f, df) = self.spring.effective_force_at(sin_m, cos_m, theta_a);
         let acc =
             -(self.gamma2 * cos_t + self.c_f * f + self.k_b * (theta_t - theta_m)) / self.gamma1;
         let d_acc = -self.c_f * df / self.gamma1;
@@ -70,18 +88,22 @@ impl Arm {
         theta_a0: f64,
     ) -> Result<LoopState, NoConvergence> {
         let cos_t = theta_t.cos();
+        let (sin_m, cos_m) = theta_m.sin_cos();
+        let pose = (theta_m, sin_m, cos_m);
         let mut theta_a = theta_a0;
+        let mut previous_step = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
-            let (r, dr, _) = self.loop_residual(theta_m, theta_t, cos_t, theta_a);
+            let (r, dr, _) = self.loop_residual(pose, theta_t, cos_t, theta_a);
             let step = r / dr;
             if !step.is_finite() {
                 break;
             }
             theta_a -= step;
-            if step.abs() < NEWTON_TOL {
+            if converged(step.abs(), previous_step) {
                 // Evaluate at the converged θa so that every output is consistent with it.
-                return Ok(self.loop_residual(theta_m, theta_t, cos_t, theta_a).2);
+                return Ok(self.loop_residual(pose, theta_t, cos_t, theta_a).2);
             }
+            previous_step = step.abs();
         }
         Err(NoConvergence { theta_m })
     }
@@ -95,10 +117,12 @@ impl Arm {
         guess: Option<(f64, f64)>,
     ) -> Result<LoopState, NoConvergence> {
         let (mut theta_t, mut theta_a) = guess.unwrap_or((theta_m, theta_m));
+        let (sin_m, cos_m) = theta_m.sin_cos();
         let c_gc = self.b_g + 2.0 * self.a_g; // ∂(Γa + 2Γcoup)/∂cos θt at θ̈t = 0
+        let mut previous_step = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
             let (sin_t, cos_t) = theta_t.sin_cos();
-            let (f, df) = self.spring.effective_force(theta_m, theta_a);
+            let (f, df) = self.spring.effective_force_at(sin_m, cos_m, theta_a);
             // (2) with θ̈t = 0, and (7) with (A), (B) at θ̈t = 0.
             let r = Vector2::new(
                 self.gamma2 * cos_t + self.c_f * f + self.k_b * (theta_t - theta_m),
@@ -113,14 +137,16 @@ impl Arm {
             let Some(step) = jac.lu().solve(&r) else {
                 break;
             };
-            if !(step[0].is_finite() && step[1].is_finite()) {
+            let size = step[0].abs().max(step[1].abs());
+            if !size.is_finite() {
                 break;
             }
             theta_t -= step[0];
             theta_a -= step[1];
-            if step[0].abs().max(step[1].abs()) < NEWTON_TOL {
+            if converged(size, previous_step) {
                 return Ok(self.static_state(theta_m, theta_t, theta_a));
             }
+            previous_step = size;
         }
         Err(NoConvergence { theta_m })
     }

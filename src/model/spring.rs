@@ -48,16 +48,25 @@ impl Spring {
     /// factor (d + e)/d, which is exactly 1 for e = 0.
     #[inline]
     pub fn effective_force(&self, theta_m: f64, theta_a: f64) -> (f64, f64) {
+        let (s_m, c_m) = theta_m.sin_cos();
+        self.effective_force_at(s_m, c_m, theta_a)
+    }
+
+    /// [`Spring::effective_force`] with sin θm, cos θm given (they are fixed during a solve).
+    #[inline]
+    pub fn effective_force_at(&self, sin_m: f64, cos_m: f64, theta_a: f64) -> (f64, f64) {
         if self.stiffness == 0.0 {
             return (0.0, 0.0);
         }
-        let (s_ma, c_ma) = (theta_m - theta_a).sin_cos();
-        let arm = self.l1 * s_ma + self.l_s * theta_m.cos();
+        let (s_a, c_a) = theta_a.sin_cos();
+        // sin(θm − θa), cos(θm − θa) from one sin_cos of θa.
+        let s_ma = sin_m * c_a - cos_m * s_a;
+        let c_ma = cos_m * c_a + sin_m * s_a;
+        let arm = self.l1 * s_ma + self.l_s * cos_m;
         let d_arm = -self.l1 * c_ma;
         if self.pre_extension == 0.0 {
             return (self.stiffness * arm, self.stiffness * d_arm);
         }
-        let (s_a, c_a) = theta_a.sin_cos();
         let d = (self.l1 * self.l1 + self.l_s * self.l_s - 2.0 * self.l1 * self.l_s * s_a).sqrt();
         let dd = -self.l1 * self.l_s * c_a / d;
         let factor = 1.0 + self.pre_extension / d;

@@ -1,0 +1,102 @@
+//! Sweep benchmark: the shipped catalog on cambera2018, then synthetic catalogs of growing size
+//! (time should grow linearly; peak memory is read from /proc/self/status).
+//!
+//! `cargo run --release --example bench_sweep [-- --max-parts 100000]`
+
+use std::time::Instant;
+
+use gravcomp::catalog::Catalog;
+use gravcomp::design::Design;
+use gravcomp::search::{self, SweepSettings};
+
+fn peak_rss_mb() -> f64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find(|l| l.starts_with("VmHWM:"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|kb| kb.parse::<f64>().ok())
+        .map_or(f64::NAN, |kb| kb / 1024.0)
+}
+
+/// A catalog of `n` springs made by scaling the real ones (deterministic).
+fn synthetic(real: &Catalog, n: usize) -> String {
+    let mut s = String::with_capacity(n * 220);
+    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    for i in 0..n {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let f = 0.8 + 0.4 * ((state >> 11) as f64 / (1u64 << 53) as f64);
+        let r = &real.parts[i % real.parts.len()].rating;
+        s += &format!(
+            "[[spring]]\nvendor = \"Synthetic\"\npart_number = \"S{i:07}\"\nrate_n_per_m = {}\ninitial_tension_n = {}\nfree_length_m = {}\nmax_extension_m = {}\nmax_load_n = {}\n\n",
+            r.rate * f,
+            r.initial_tension,
+            r.free_length * f,
+            r.max_extension * f,
+            r.max_load * f.max(1.0),
+        );
+    }
+    s
+}
+
+fn main() {
+    let max_parts: usize = std::env::args()
+        .skip_while(|a| a != "--max-parts")
+        .nth(1)
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(100_000);
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let design = Design::load(&root.join("designs/cambera2018.toml")).expect("design");
+    let settings = SweepSettings {
+        top: design.search.top,
+        objective: design.search.objective,
+    };
+    let t = Instant::now();
+    let catalog = Catalog::load(design.catalog.as_ref().unwrap(), false).expect("catalog");
+    println!(
+        "load shipped catalog ({} parts): {:.1} ms",
+        catalog.parts.len(),
+        t.elapsed().as_secs_f64() * 1e3
+    );
+    let mut times = Vec::new();
+    for _ in 0..5 {
+        let t = Instant::now();
+        let r = search::sweep(&design, &catalog, settings, &|| {}, &|| false);
+        times.push(t.elapsed().as_secs_f64());
+        assert!(!r.designs.is_empty());
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "sweep shipped catalog × 1–3 per side × 2 sides ({} candidates), {} threads: min {:.3} s, median {:.3} s",
+        catalog.parts.len() * 3,
+        rayon::current_num_threads(),
+        times[0],
+        times[2]
+    );
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut n = 10_000;
+    while n <= max_parts {
+        let path = dir.path().join(format!("synthetic_{n}.toml"));
+        std::fs::write(&path, synthetic(&catalog, n)).expect("write");
+        let t = Instant::now();
+        let cat = Catalog::load(&path, false).expect("synthetic catalog");
+        let load = t.elapsed().as_secs_f64();
+        drop(std::fs::remove_file(&path));
+        let t = Instant::now();
+        let r = search::sweep(&design, &cat, settings, &|| {}, &|| false);
+        let sweep = t.elapsed().as_secs_f64();
+        println!(
+            "synthetic {n:>6} parts: load {load:.2} s, sweep {sweep:.2} s ({:.1} µs/candidate), {} feasible, peak RSS so far {:.0} MB",
+            sweep / (3 * n) as f64 * 1e6,
+            r.feasible,
+            peak_rss_mb()
+        );
+        n = if n < max_parts && n * 10 > max_parts {
+            max_parts
+        } else {
+            n * 10
+        };
+    }
+}

@@ -1,0 +1,242 @@
+//! The sweep: constraints re-checked independently, the paper's design beaten, an exact-balance
+//! part found, and the failure modes (empty catalog, nothing feasible).
+
+mod common;
+use common::*;
+use gravcomp::catalog::Catalog;
+use gravcomp::design::{Design, Objective};
+use gravcomp::model::{Arm, Spring};
+use gravcomp::search::{self, RankedDesign, SweepSettings};
+
+fn cambera() -> Design {
+    Design::load(&repo_file("designs/cambera2018.toml")).unwrap()
+}
+
+fn run(design: &Design, catalog: &Catalog, top: usize) -> search::SweepResult {
+    search::sweep(
+        design,
+        catalog,
+        SweepSettings {
+            top,
+            objective: Objective::Max,
+        },
+        &|| {},
+        &|| false,
+    )
+}
+
+/// Re-check a ranked design from first principles: the flexible statics at every pose of every
+/// payload, the rope length from the geometry of A and B, and every limit of MODEL.md.
+fn assert_satisfies_everything(design: &Design, d: &RankedDesign) {
+    let m = &d.mechanism;
+    let b = &design.search;
+    let tol = 1e-9;
+    assert!(m.l1 >= b.l1.0 - tol && m.l1 <= b.l1.1 + tol, "l1 {}", m.l1);
+    assert!(
+        m.l_s >= b.l_s.0 - tol && m.l_s <= b.l_s.1 + tol,
+        "l_s {}",
+        m.l_s
+    );
+    assert!((b.springs_per_side.0..=b.springs_per_side.1).contains(&m.count.per_side));
+    assert_eq!(m.count.sides, b.sides);
+    let r = &m.rating;
+    let k_total = (m.count.per_side * m.count.sides) as f64 * r.rate;
+    let spring = Spring {
+        stiffness: k_total,
+        l1: m.l1,
+        l_s: m.l_s,
+        pre_extension: m.pre_extension,
+    };
+    let c = m.pre_extension - r.initial_tension / r.rate;
+    let mut worst_tuned: f64 = 0.0;
+    let mut x_max: f64 = f64::NEG_INFINITY;
+    for p in &design.payloads {
+        let arm = Arm::new(&design.link, design.gravity, p.mass, spring);
+        arm.for_each_static(&design.poses.grid(), |s| {
+            let (bx, by) = (m.l1 * s.theta_a.cos(), m.l1 * s.theta_a.sin());
+            let d_ab = bx.hypot(m.l_s - by);
+            let x = d_ab + c;
+            assert!(
+                x >= design.search.slack_margin - 1e-12,
+                "slack: x = {x} at {}",
+                s.theta_m.to_degrees()
+            );
+            assert!(x <= r.max_extension + 1e-12, "over-extended: {x}");
+            assert!(
+                r.initial_tension + r.rate * x <= r.max_load + 1e-9,
+                "over-loaded"
+            );
+            x_max = x_max.max(x);
+            if p.tuned {
+                worst_tuned = worst_tuned.max(s.gamma_coup.abs());
+            }
+        })
+        .unwrap();
+    }
+    let rod = m.l_s + r.free_length + x_max + design.search.hardware_allowance;
+    assert!(rod <= design.search.rod_height_limit + 1e-12, "rod {rod}");
+    assert!(
+        (worst_tuned - d.assessment.worst_residual_nm).abs() < 1e-9,
+        "reported worst residual"
+    );
+}
+
+#[test]
+fn ranked_designs_satisfy_every_constraint_and_beat_the_paper() {
+    let design = cambera();
+    let catalog = Catalog::load(design.catalog.as_ref().unwrap(), false).unwrap();
+    assert_eq!(catalog.parts.len(), 1299);
+    let result = run(&design, &catalog, 20);
+    assert_eq!(result.designs.len(), 20);
+    for d in &result.designs {
+        assert_satisfies_everything(&design, d);
+    }
+    for w in result.designs.windows(2) {
+        assert!(w[0].assessment.objective_nm <= w[1].assessment.objective_nm);
+    }
+    // The paper's design (0.250 m, 0.297 m, 597.8 N/m, e = 0), same model, same poses.
+    let arm = paper_arm(2.13);
+    let mut paper_worst: f64 = 0.0;
+    arm.for_each_static(&design.poses.grid(), |s| {
+        paper_worst = paper_worst.max(s.gamma_coup.abs())
+    })
+    .unwrap();
+    let best = result.designs[0].assessment.worst_residual_nm;
+    assert!(
+        best <= 0.5 * paper_worst,
+        "best {best:.4} N·m vs paper {paper_worst:.4} N·m"
+    );
+    // The ideal continuous reference has more freedom than any catalog part.
+    let ideal = result.ideal.expect("an ideal reference");
+    assert!(ideal.assessment.objective_nm <= result.designs[0].assessment.objective_nm + 1e-6);
+    // Every candidate is accounted for.
+    assert_eq!(result.feasible + result.pruned.total(), result.candidates);
+}
+
+const EXACT_PART: &str = r#"
+[[spring]]
+vendor = "Test"
+part_number = "EXACT"
+rate_n_per_m = RATE
+initial_tension_n = 0.5
+free_length_m = 0.10
+max_extension_m = 1.0
+max_load_n = 500.0
+"#;
+
+/// A part whose rate makes the rigid balance K l1 l_s = l g (m + m_lg1) exact at (0.3 m, 0.5 m),
+/// on a very stiff link: the search finds a residual near zero.
+#[test]
+fn an_exact_balance_part_is_found_on_a_stiff_link() {
+    let mut design = cambera();
+    design.link.flexural_rigidity = 1e9;
+    design.search.springs_per_side = (1, 1);
+    let g = design.link.length * design.gravity * (2.13 + design.link.m_lg1);
+    let rate = g / (0.3 * 0.5) / 2.0;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("exact.toml");
+    std::fs::write(&path, EXACT_PART.replace("RATE", &rate.to_string())).unwrap();
+    let catalog = Catalog::load(&path, false).unwrap();
+    let result = run(&design, &catalog, 5);
+    let best = &result.designs[0];
+    assert!(
+        best.assessment.worst_residual_nm < 1e-3,
+        "residual {}",
+        best.assessment.worst_residual_nm
+    );
+    assert_satisfies_everything(&design, best);
+}
+
+#[test]
+fn an_empty_catalog_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("empty.toml");
+    std::fs::write(&path, "# no springs\n").unwrap();
+    let out = bin()
+        .args([
+            "sweep",
+            repo_file("designs/cambera2018.toml").to_str().unwrap(),
+            "--catalog",
+        ])
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.lines().next().unwrap().contains("empty.toml"), "{err}");
+    assert!(!dir.path().join("out").join("ranked.json").exists());
+}
+
+#[test]
+fn nothing_feasible_gives_the_pruning_summary_and_exit_code_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("tiny.toml");
+    // Springs with a centimetre of travel cannot follow a rope that changes by 2 min(l1, l_s).
+    let tiny = EXACT_PART
+        .replace("RATE", "600.0")
+        .replace("max_extension_m = 1.0", "max_extension_m = 0.01");
+    std::fs::write(&path, format!("{tiny}{}", tiny.replace("EXACT", "EXACT2"))).unwrap();
+    let out = bin()
+        .args([
+            "sweep",
+            repo_file("designs/cambera2018.toml").to_str().unwrap(),
+            "--format",
+            "json",
+            "--catalog",
+        ])
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("no feasible design") && err.contains("over-extension: 6"),
+        "{err}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("ranked.json")).unwrap()).unwrap();
+    assert_eq!(json["designs"].as_array().unwrap().len(), 0);
+    assert_eq!(json["pruned"]["over_extension"], 6);
+}
+
+/// Same input, same bytes, with 1 and with 2 threads.
+#[test]
+fn sweep_output_is_identical_whatever_the_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut outputs = Vec::new();
+    for threads in ["1", "2"] {
+        let out_dir = dir.path().join(threads);
+        let out = bin()
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                "sweep",
+                repo_file("designs/cambera2018.toml").to_str().unwrap(),
+                "--out",
+            ])
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let json = std::fs::read(out_dir.join("ranked.json")).unwrap();
+        let csv = std::fs::read(out_dir.join("ranked.csv")).unwrap();
+        outputs.push((json, csv, out.stdout));
+    }
+    assert!(
+        outputs[0] == outputs[1],
+        "outputs differ between 1 and 2 threads"
+    );
+}
