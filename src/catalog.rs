@@ -10,7 +10,7 @@ use toml::Spanned;
 
 use crate::error::{Error, InputError};
 use crate::mechanism::SpringRating;
-use crate::tomlfile::TomlSource;
+use crate::tomlfile::{TomlSource, PLAUSIBLE};
 
 /// Catalogs with more records than this are refused up front.
 pub const MAX_RECORDS: usize = 1_000_000;
@@ -174,6 +174,11 @@ fn validate(src: &TomlSource, i: usize, rec: &S<RawSpring>) -> Result<SpringPart
                 key,
                 Some(x.span()),
                 format!("must be a finite number (got {})", x.get_ref()),
+            )),
+            Some(x) if x.get_ref().abs() > PLAUSIBLE => Err(err_at(
+                key,
+                Some(x.span()),
+                format!("is implausibly large (got {:e})", x.get_ref()),
             )),
             Some(x) => Ok(*x.get_ref()),
         }

@@ -19,7 +19,8 @@ Exit codes:
   0  success
   1  no feasible design (the search ran; see the pruning summary)
   2  bad input (design file, catalog, measured CSV, flags or output path)
-  3  internal error";
+  3  internal error
+  130  interrupted (Ctrl-C); earlier results are left intact";
 
 #[derive(Parser, Debug)]
 #[command(
@@ -251,8 +252,21 @@ pub fn output_dir(design: &Design, flag: Option<&Path>) -> Result<OutputDir, Err
     OutputDir::create(&path)
 }
 
+static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Has the user pressed Ctrl-C? (The handler is installed by the long-running commands.)
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+fn catch_ctrl_c() {
+    // A second handler cannot be installed (tests call run twice): the first one serves.
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed));
+}
+
 fn run_sweep(args: &SweepArgs) -> Result<i32, Error> {
     use std::io::IsTerminal;
+    catch_ctrl_c();
     let design = Design::load(&args.design)?;
     let catalog_file = catalog_path(&design, args.catalog.as_deref()).ok_or_else(|| {
         InputError::new(
@@ -298,9 +312,15 @@ fn run_sweep(args: &SweepArgs) -> Result<i32, Error> {
         &catalog,
         SweepSettings { top, objective },
         &|| bar.inc(1),
-        &|| false,
+        &interrupted,
     );
     bar.finish_and_clear();
+    if interrupted() {
+        return Err(Error::Interrupted(format!(
+            "sweep stopped by the user; nothing was written, earlier results in {} are intact",
+            out.path.display()
+        )));
+    }
     let file = RankedFile::new(
         &design,
         &catalog_file.display().to_string(),

@@ -12,6 +12,8 @@ pub mod exit {
     pub const NO_FEASIBLE: i32 = 1;
     pub const BAD_INPUT: i32 = 2;
     pub const INTERNAL: i32 = 3;
+    /// Ctrl-C, as shells report SIGINT.
+    pub const INTERRUPTED: i32 = 130;
 }
 
 /// Where in a text file something is.
@@ -134,7 +136,7 @@ impl Error {
         match self {
             Error::Input(_) => exit::BAD_INPUT,
             Error::NoFeasible(_) => exit::NO_FEASIBLE,
-            Error::Interrupted(_) => exit::INTERNAL,
+            Error::Interrupted(_) => exit::INTERRUPTED,
             Error::Internal(_) => exit::INTERNAL,
         }
     }

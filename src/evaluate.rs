@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use serde::Serialize;
 
 use crate::design::Design;
-use crate::error::Error;
+use crate::error::{Error, InputError};
 use crate::model::{Arm, LoopState, Spring};
 
 #[derive(Debug, Clone, Serialize)]
@@ -127,16 +127,47 @@ pub fn evaluate(design: &Design, spring: Spring) -> Result<Evaluation, Error> {
                 coupling_torque_nm: worst.gamma_coup,
                 uncompensated_abs_nm: none.iter().map(|s| s.gamma_coup.abs()).fold(0.0, f64::max),
             },
-            first_frequency_hz: arm.natural_frequency(&with).unwrap_or(f64::NAN),
+            first_frequency_hz: arm.natural_frequency(&with).ok_or_else(|| {
+                InputError::new(
+                    &design.path,
+                    "link.flexural_rigidity_n_m2",
+                    format!("the link cannot hold {} kg at θm = 180°: its static equilibrium is unstable", p.mass),
+                )
+            })?,
             curve,
         });
     }
-    Ok(Evaluation {
+    let eval = Evaluation {
         design: design.name.clone(),
         compensator: CompensatorRow::from(&spring),
         outside_identified_model: design.outside_identified_model(spring.l1),
         payloads,
-    })
+    };
+    let finite = eval.payloads.iter().all(|p| {
+        let a = &p.at_180deg;
+        [
+            a.uncompensated_nm,
+            a.compensated_nm,
+            a.reduction_percent,
+            a.removed_nm,
+            p.worst.coupling_torque_nm,
+        ]
+        .iter()
+        .chain(
+            p.curve
+                .iter()
+                .flat_map(|c| [c.uncompensated_nm, c.compensated_nm].into_iter())
+                .collect::<Vec<_>>()
+                .iter(),
+        )
+        .all(|x| x.is_finite())
+    });
+    if !finite {
+        return Err(Error::Internal(
+            "the statics produced a non-finite torque".into(),
+        ));
+    }
+    Ok(eval)
 }
 
 /// The table for people.

@@ -162,6 +162,10 @@ fn backticked(message: &str, prefix: &str) -> Option<String> {
     Some(rest[start..start + len].to_string())
 }
 
+/// No physical input of gravcomp is anywhere near this in SI units; beyond it, products of
+/// inputs could overflow.
+pub const PLAUSIBLE: f64 = 1e12;
+
 /// Checks of single values, each error pointing at the value.
 pub struct Checker<'a> {
     pub src: &'a TomlSource,
@@ -170,12 +174,18 @@ pub struct Checker<'a> {
 impl Checker<'_> {
     pub fn finite(&self, key: &str, v: &Spanned<f64>) -> Result<f64, InputError> {
         let x = *v.get_ref();
-        if x.is_finite() {
-            Ok(x)
-        } else {
+        if !x.is_finite() {
             Err(self
                 .src
                 .error_at(key, v, format!("must be a finite number (got {x})")))
+        } else if x.abs() > PLAUSIBLE {
+            Err(self.src.error_at(
+                key,
+                v,
+                format!("is implausibly large (got {x:e}; the limit is {PLAUSIBLE:e})"),
+            ))
+        } else {
+            Ok(x)
         }
     }
 

@@ -310,3 +310,247 @@ fn errors_show_the_line_with_a_caret() {
         .unwrap();
     assert_eq!(caret.find('^'), code.find("-2.02"), "caret under the value");
 }
+
+// Catalog cases (through `gravcomp sweep --catalog`):
+// 31 malformed TOML      32 missing rate          33 negative rate        34 NaN rate
+// 35 negative tension    36 max load ≤ tension    37 duplicate part       38 rate as string
+// 39 empty catalog       40 unknown key           41 zero free length     42 infinite max load
+// 43 missing part number
+
+const GOOD_SPRING: &str = "[[spring]]\nvendor = \"V\"\npart_number = \"P1\"\nrate_n_per_m = 300.0\ninitial_tension_n = 5.0\nfree_length_m = 0.1\nmax_extension_m = 0.5\nmax_load_n = 200.0\n";
+
+struct CatalogCase {
+    name: &'static str,
+    edit: (&'static str, &'static str),
+    key: &'static str,
+    has_line: bool,
+}
+
+const CATALOG_CASES: &[CatalogCase] = &[
+    CatalogCase {
+        name: "malformed",
+        edit: ("[[spring]]", "[[spring]"),
+        key: "spring",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "missing rate",
+        edit: ("rate_n_per_m = 300.0\n", ""),
+        key: "spring[1].rate_n_per_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "negative rate",
+        edit: ("rate_n_per_m = 300.0", "rate_n_per_m = -300.0"),
+        key: "spring[1].rate_n_per_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "NaN rate",
+        edit: ("rate_n_per_m = 300.0", "rate_n_per_m = nan"),
+        key: "spring[1].rate_n_per_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "negative tension",
+        edit: ("initial_tension_n = 5.0", "initial_tension_n = -5.0"),
+        key: "spring[1].initial_tension_n",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "load below tension",
+        edit: ("max_load_n = 200.0", "max_load_n = 4.0"),
+        key: "spring[1].max_load_n",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "duplicate",
+        edit: ("part_number = \"P2\"", "part_number = \"P1\""),
+        key: "spring[1].part_number",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "rate as string",
+        edit: ("rate_n_per_m = 300.0", "rate_n_per_m = \"300\""),
+        key: "rate_n_per_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "unknown key",
+        edit: (
+            "free_length_m = 0.1",
+            "free_length_m = 0.1\nfree_lenght_m = 0.1",
+        ),
+        key: "free_lenght_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "zero free length",
+        edit: ("free_length_m = 0.1", "free_length_m = 0.0"),
+        key: "spring[1].free_length_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "infinite load",
+        edit: ("max_load_n = 200.0", "max_load_n = inf"),
+        key: "spring[1].max_load_n",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "missing part number",
+        edit: ("part_number = \"P2\"\n", ""),
+        key: "spring[1].part_number",
+        has_line: true,
+    },
+];
+
+fn sweep_with_catalog(catalog: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    bin()
+        .args([
+            "sweep",
+            repo_file("designs/cambera2018.toml").to_str().unwrap(),
+            "--catalog",
+        ])
+        .arg(catalog)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn catalog_corpus() {
+    let dir = tempfile::tempdir().unwrap();
+    for case in CATALOG_CASES {
+        // The first record is good; the edit applies to the second (P2).
+        let second = GOOD_SPRING.replace("P1", "P2");
+        let (find, replace) = case.edit;
+        let text = if case.name == "malformed" {
+            format!("{GOOD_SPRING}\n{}", second.replacen(find, replace, 1))
+        } else {
+            assert!(second.contains(find), "{}", case.name);
+            format!("{GOOD_SPRING}\n{}", second.replacen(find, replace, 1))
+        };
+        let path = dir.path().join("bad_catalog.toml");
+        std::fs::write(&path, text).unwrap();
+        let out_dir = dir.path().join("out");
+        let out = sweep_with_catalog(&path, &out_dir, &[]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{}: exit code\n{stderr}",
+            case.name
+        );
+        check_first_line(&stderr, &path, case.key, case.has_line, case.name);
+        assert!(
+            !out_dir.join("ranked.json").exists(),
+            "{}: output written",
+            case.name
+        );
+    }
+}
+
+#[test]
+fn skip_invalid_leaves_out_bad_records_and_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let real = std::fs::read_to_string(repo_file("catalogs/real_extension_springs.toml")).unwrap();
+    let bad = GOOD_SPRING
+        .replace("P1", "BAD")
+        .replace("rate_n_per_m = 300.0", "rate_n_per_m = -1.0");
+    let path = dir.path().join("mixed.toml");
+    std::fs::write(&path, format!("{real}\n{bad}")).unwrap();
+    let out = sweep_with_catalog(&path, dir.path(), &["--skip-invalid", "--top", "3"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(
+        stderr.contains("skipped") && stderr.contains("BAD"),
+        "{stderr}"
+    );
+    let refused = sweep_with_catalog(&path, &dir.path().join("strict"), &["--top", "3"]);
+    assert_eq!(refused.status.code(), Some(2));
+}
+
+#[test]
+fn empty_catalog_corpus_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("empty.toml");
+    std::fs::write(&path, "").unwrap();
+    let out = sweep_with_catalog(&path, &dir.path().join("out"), &[]);
+    assert_eq!(out.status.code(), Some(2));
+    check_first_line(
+        &String::from_utf8_lossy(&out.stderr),
+        &path,
+        "spring",
+        false,
+        "empty",
+    );
+}
+
+// Command-line and output-path cases:
+// 44 --top 0   45 --top abc   46 --objective mean   47 --format xml   48 unknown flag
+// 49 --out under a regular file   50 --out that cannot be created
+
+#[test]
+fn flag_corpus() {
+    let design = repo_file("designs/cambera2018.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["--top", "0"], "--top"),
+        (&["--top", "abc"], "--top"),
+        (&["--objective", "mean"], "--objective"),
+        (&["--format", "xml"], "--format"),
+        (&["--frobnicate"], "--frobnicate"),
+    ];
+    for (flags, key) in cases {
+        let out = bin()
+            .arg("sweep")
+            .arg(&design)
+            .arg("--out")
+            .arg(dir.path())
+            .args(*flags)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{flags:?}\n{stderr}");
+        assert!(
+            stderr.lines().next().unwrap().contains(key),
+            "{flags:?}: {stderr}"
+        );
+        assert!(!stderr.contains("panicked"));
+    }
+    assert!(!dir.path().join("ranked.json").exists());
+}
+
+#[test]
+fn unwritable_output_folders_are_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let design = repo_file("designs/cambera2018.toml");
+    for out_dir in [
+        file.join("sub"),
+        std::path::PathBuf::from("/proc/gravcomp/out"),
+    ] {
+        let out = bin()
+            .arg("sweep")
+            .arg(&design)
+            .arg("--out")
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{}\n{stderr}",
+            out_dir.display()
+        );
+        let first = stderr.lines().next().unwrap();
+        assert!(
+            first.contains(out_dir.to_str().unwrap()) && first.contains("--out"),
+            "{first}"
+        );
+    }
+}

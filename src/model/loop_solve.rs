@@ -101,7 +101,11 @@ impl Arm {
             theta_a -= step;
             if converged(step.abs(), previous_step) {
                 // Evaluate at the converged θa so that every output is consistent with it.
-                return Ok(self.loop_residual(pose, theta_t, cos_t, theta_a).2);
+                let state = self.loop_residual(pose, theta_t, cos_t, theta_a).2;
+                if state.tip_acc.is_finite() && state.gamma_coup.is_finite() {
+                    return Ok(state);
+                }
+                break;
             }
             previous_step = step.abs();
         }
@@ -144,7 +148,11 @@ impl Arm {
             theta_t -= step[0];
             theta_a -= step[1];
             if converged(size, previous_step) {
-                return Ok(self.static_state(theta_m, theta_t, theta_a));
+                let state = self.static_state(theta_m, theta_t, theta_a);
+                if state.gamma_coup.is_finite() && state.f_eff.is_finite() {
+                    return Ok(state);
+                }
+                break;
             }
             previous_step = size;
         }
