@@ -9,6 +9,8 @@ use crate::design::{Design, StiffnessSpec};
 use crate::error::{Error, InputError};
 use crate::evaluate;
 use crate::model::Spring;
+use crate::output::OutputDir;
+use crate::plots;
 
 const EXIT_CODES: &str = "\
 Exit codes:
@@ -45,7 +47,28 @@ pub enum Command {
         design: PathBuf,
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
+        #[command(flatten)]
+        output: OutputArgs,
     },
+}
+
+/// Where a command writes its files.
+#[derive(clap::Args, Debug, Clone)]
+pub struct OutputArgs {
+    /// Output folder [default: output/<design name>/ under the current folder].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Do not draw the plots.
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
+impl OutputArgs {
+    /// Create and check the output folder (before any work, so a bad path fails fast).
+    pub fn create(&self, design: &Design) -> Result<OutputDir, Error> {
+        let default = || Path::new("output").join(&design.name);
+        OutputDir::create(&self.out.clone().unwrap_or_else(default))
+    }
 }
 
 /// Parse the arguments and run; returns the process exit code.
@@ -73,7 +96,11 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
 
 fn run(cli: Cli) -> Result<i32, Error> {
     match cli.command {
-        Command::Evaluate { design, format } => run_evaluate(&design, format),
+        Command::Evaluate {
+            design,
+            format,
+            output,
+        } => run_evaluate(&design, format, &output),
     }
 }
 
@@ -90,18 +117,25 @@ pub fn fixed_spring(design: &Design) -> Result<Spring, Error> {
     }
 }
 
-fn run_evaluate(path: &Path, format: Format) -> Result<i32, Error> {
+fn run_evaluate(path: &Path, format: Format, output: &OutputArgs) -> Result<i32, Error> {
+    if format == Format::Csv {
+        return Err(InputError::flag("--format", "evaluate writes table or json, not csv").into());
+    }
     let design = Design::load(path)?;
     let spring = fixed_spring(&design)?;
+    // The only files evaluate writes are plots: with --no-plots no folder is made.
+    let out = (!output.no_plots)
+        .then(|| output.create(&design))
+        .transpose()?;
     let eval = evaluate::evaluate(&design, spring)?;
+    if let Some(dir) = &out {
+        let [png, svg] = plots::residual_torque(&eval.residual_plot())?
+            .write(dir, plots::names::RESIDUAL_TORQUE)?;
+        eprintln!("wrote {} and {}", png.display(), svg.display());
+    }
     match format {
-        Format::Table => print_stdout(&evaluate::render_table(&eval)),
         Format::Json => print_stdout(&(to_json(&eval)? + "\n")),
-        Format::Csv => {
-            return Err(
-                InputError::flag("--format", "evaluate writes table or json, not csv").into(),
-            )
-        }
+        Format::Table | Format::Csv => print_stdout(&evaluate::render_table(&eval)), // csv refused above
     }
     Ok(0)
 }

@@ -8,6 +8,7 @@ use serde::Serialize;
 use crate::design::Design;
 use crate::error::Error;
 use crate::model::{Arm, LoopState, Spring};
+use crate::plots::{ResidualPanel, ResidualPlot, Series, SeriesKind};
 
 #[derive(Debug, Clone, Serialize)]
 pub struct CompensatorRow {
@@ -83,6 +84,53 @@ pub struct Evaluation {
     /// l1 is far from where the lumped masses were identified.
     pub outside_identified_model: bool,
     pub payloads: Vec<PayloadEvaluation>,
+}
+
+impl Evaluation {
+    /// The residual-torque plot: per payload, the uncompensated curve and the design file's
+    /// compensator. A sweep adds its candidates to the same panels, in payload order.
+    pub fn residual_plot(&self) -> ResidualPlot {
+        let c = &self.compensator;
+        let fixed = format!(
+            "Design file compensator: K = {:.1} N/m, l1 = {:.3} m, l_s = {:.3} m",
+            c.stiffness_total_n_per_m, c.l1_m, c.l_s_m
+        );
+        let panels = self
+            .payloads
+            .iter()
+            .map(|p| {
+                let curve = |f: fn(&CurvePoint) -> f64| {
+                    p.curve.iter().map(|q| (q.theta_m_deg, f(q))).collect()
+                };
+                ResidualPanel {
+                    title: format!(
+                        "Payload {:.2} kg{}",
+                        p.mass_kg,
+                        if p.tuned { " (tuned)" } else { "" }
+                    ),
+                    series: vec![
+                        Series {
+                            label: "No compensator".into(),
+                            kind: SeriesKind::Uncompensated,
+                            points: curve(|q| q.uncompensated_nm),
+                        },
+                        Series {
+                            label: fixed.clone(),
+                            kind: SeriesKind::Fixed,
+                            points: curve(|q| q.compensated_nm),
+                        },
+                    ],
+                }
+            })
+            .collect();
+        ResidualPlot {
+            title: format!(
+                "{}: static coupling torque against motor angle",
+                self.design
+            ),
+            panels,
+        }
+    }
 }
 
 /// The static curve of one arm over the design's pose grid.

@@ -1,0 +1,121 @@
+//! One way to frame a chart: round ticks chosen here (not by plotters), the same fonts, grid and
+//! label areas everywhere.
+
+use std::ops::Range;
+
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::range::{self, Ticks};
+use super::style::{self, bold, font, GRID, INK};
+
+/// A linear axis whose grid lines and labels sit exactly on our [`Ticks`].
+pub(crate) struct Coord {
+    linear: RangedCoordf64,
+    ticks: Vec<f64>,
+}
+
+impl Ranged for Coord {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.linear.map(value, limit)
+    }
+
+    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new() // no minor grid
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> Range<f64> {
+        self.linear.range()
+    }
+}
+pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Coord, Coord>>;
+pub(crate) type ChartResult<'a, DB> =
+    Result<Chart<'a, DB>, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// An axis: its range, its ticks and its description (with the unit).
+#[derive(Debug, Clone)]
+pub(crate) struct Axis {
+    pub range: Range<f64>,
+    pub ticks: Ticks,
+    pub desc: String,
+}
+
+impl Axis {
+    pub(crate) fn linear(range: Range<f64>, target: usize, desc: &str) -> Axis {
+        Axis {
+            ticks: range::ticks(&range, target),
+            range,
+            desc: desc.to_string(),
+        }
+    }
+
+    pub(crate) fn angle(range: Range<f64>, target: usize, desc: &str) -> Axis {
+        Axis {
+            ticks: range::angle_ticks(&range, target),
+            range,
+            desc: desc.to_string(),
+        }
+    }
+
+    fn coord(&self) -> Coord {
+        Coord {
+            linear: self.range.clone().into(),
+            ticks: self.ticks.values.clone(),
+        }
+    }
+
+    fn label(&self, v: f64) -> String {
+        format!("{:.*}", self.ticks.decimals, v)
+    }
+}
+
+/// What goes around the plotting area.
+pub(crate) struct Frame<'s> {
+    pub caption: &'s str,
+    pub x: &'s Axis,
+    pub y: &'s Axis,
+    /// The x description is drawn only where asked (stacked panels share one at the bottom).
+    pub x_desc: bool,
+}
+
+/// Build the chart and draw its mesh, ticks and axis descriptions.
+pub(crate) fn build<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    frame: &Frame,
+) -> ChartResult<'a, DB> {
+    let mut b = ChartBuilder::on(area);
+    if !frame.caption.is_empty() {
+        b.caption(frame.caption, bold(style::CAPTION).color(&INK));
+    }
+    let mut chart = b
+        .margin(12)
+        .margin_right(28)
+        .x_label_area_size(if frame.x_desc { 72 } else { 40 })
+        .y_label_area_size(104)
+        .build_cartesian_2d(frame.x.coord(), frame.y.coord())?;
+    let xf = |v: &f64| frame.x.label(*v);
+    let yf = |v: &f64| frame.y.label(*v);
+    let mut mesh = chart.configure_mesh();
+    mesh.label_style(font(style::TICK).color(&INK))
+        .axis_desc_style(font(style::AXIS_DESC).color(&INK))
+        .bold_line_style(GRID.stroke_width(1))
+        .light_line_style(TRANSPARENT)
+        .axis_style(INK.stroke_width(1))
+        .x_label_formatter(&xf)
+        .y_label_formatter(&yf)
+        .y_desc(frame.y.desc.as_str());
+    if frame.x_desc {
+        mesh.x_desc(frame.x.desc.as_str());
+    }
+    mesh.draw()?;
+    Ok(chart)
+}

@@ -1,0 +1,37 @@
+//! Plots, drawn with plotters over plain data types (so the statics, the sweep and the
+//! simulation feed them without this module knowing any of them).
+//!
+//! Every plot is rendered in memory as both PNG and SVG ([`Rendered`]) and written atomically
+//! with [`Rendered::write`]. Text uses the embedded Noto Sans ([`font`]): no system font
+//! library is needed.
+//!
+//! # Files
+//!
+//! | file | drawn by | written by |
+//! | --- | --- | --- |
+//! | `residual_torque.png`, `residual_torque.svg` | [`residual_torque`] | `evaluate` (and `sweep`) |
+//! | `simulation.png`, `simulation.svg` | [`simulation`] | `simulate` |
+//! | `tradeoff.png`, `tradeoff.svg` | [`tradeoff`] | `sweep` |
+//!
+//! The stems are the constants in [`names`].
+
+mod chart;
+pub mod font;
+mod range;
+mod render;
+mod residual;
+mod simulation;
+mod style;
+mod tradeoff;
+
+pub use render::Rendered;
+pub use residual::{residual_torque, ResidualPanel, ResidualPlot, Series, SeriesKind};
+pub use simulation::{simulation, SimulationSeries};
+pub use tradeoff::{pareto_front, tradeoff, TradeoffPlot, TradeoffPoint};
+
+/// File stems (without `.png` / `.svg`) of the plots; stable, documented in the README.
+pub mod names {
+    pub const RESIDUAL_TORQUE: &str = "residual_torque";
+    pub const SIMULATION: &str = "simulation";
+    pub const TRADEOFF: &str = "tradeoff";
+}

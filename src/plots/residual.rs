@@ -1,0 +1,225 @@
+//! Residual coupling torque against motor angle, per payload.
+//!
+//! The uncompensated torque (tens of N·m) and the compensated residuals (about 1 N·m) do not fit
+//! one linear axis, so each payload gets two panels side by side: the full scale (every curve,
+//! to show how much the spring removes) and a zoom on the compensated curves only, where the
+//! designs are told apart. All zoom panels share one y range, so payloads compare at a glance.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::chart::{self, Axis, Frame};
+use super::font;
+use super::range::{bounds, finite_runs, widen};
+use super::render::{render, DrawResult, Figure, Rendered};
+use super::style::{self, bold, font, palette, LegendEntry, INK};
+use crate::error::Error;
+
+/// What a curve is; decides its colour, width and drawing order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum SeriesKind {
+    /// No compensator.
+    Uncompensated,
+    /// The design file's compensator.
+    Fixed,
+    /// A sweep's design, ranked from 1 (best).
+    Candidate(usize),
+}
+
+/// One curve: `(θm in deg, Γcoup in N·m)` points, in angle order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend text, e.g. `#1 McMaster 9654K497 ×2/side`.
+    pub label: String,
+    pub kind: SeriesKind,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// The curves of one payload.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResidualPanel {
+    /// e.g. `Payload 2.13 kg (tuned)`.
+    pub title: String,
+    pub series: Vec<Series>,
+}
+
+/// The whole figure: one row of two panels per payload.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResidualPlot {
+    pub title: String,
+    pub panels: Vec<ResidualPanel>,
+}
+
+/// Render the residual-torque figure (PNG and SVG). Non-finite points break their line.
+pub fn residual_torque(plot: &ResidualPlot) -> Result<Rendered, Error> {
+    font::ensure_registered()?; // the layout measures text
+    render(&Layout::new(plot))
+}
+
+const WIDTH: u32 = 1800;
+const ROW_HEIGHT: u32 = 430;
+const MIN_BODY_HEIGHT: u32 = 700;
+const MARGIN: i32 = 24;
+
+struct Layout<'a> {
+    plot: &'a ResidualPlot,
+    legend: Vec<LegendEntry>,
+    header: i32,
+    theta: Axis,
+    full: Axis,
+    zoom: Axis,
+}
+
+fn line_style(kind: SeriesKind) -> (RGBColor, u32, bool) {
+    match kind {
+        SeriesKind::Uncompensated => (style::GREY, 3, false),
+        SeriesKind::Fixed => (INK, 3, true),
+        SeriesKind::Candidate(rank) => (palette(rank.saturating_sub(1)), 3, false),
+    }
+}
+
+impl<'a> Layout<'a> {
+    fn new(plot: &'a ResidualPlot) -> Layout<'a> {
+        let all = || plot.panels.iter().flat_map(|p| &p.series);
+        let ys = |keep: fn(SeriesKind) -> bool| {
+            all()
+                .filter(move |s| keep(s.kind))
+                .flat_map(|s| s.points.iter().map(|p| p.1))
+                .chain([0.0]) // zero is the reference: always in view
+        };
+        let theta = bounds(all().flat_map(|s| s.points.iter().map(|p| p.0)))
+            .map_or(0.0..360.0, |(lo, hi)| widen(lo, hi, 0.0));
+        let (lo, hi) = bounds(ys(|_| true)).unwrap_or((-1.0, 1.0));
+        let full = widen(lo, hi, 0.06);
+        let (lo, hi) = bounds(ys(|k| k != SeriesKind::Uncompensated)).unwrap_or((-1.0, 1.0));
+        let zoom = widen(lo, hi, 0.08);
+
+        // One legend entry per distinct curve, in drawing-importance order.
+        let mut seen: Vec<(SeriesKind, &str)> = all().map(|s| (s.kind, s.label.as_str())).collect();
+        seen.sort();
+        seen.dedup();
+        let legend: Vec<LegendEntry> = seen
+            .into_iter()
+            .map(|(kind, label)| {
+                let (c, w, dashed) = line_style(kind);
+                LegendEntry::line(label, c, w, dashed)
+            })
+            .collect();
+        let title_h = style::text_size("Hg", style::TITLE).1 + 2 * MARGIN;
+        let legend_h = style::flow_height(&legend, WIDTH as i32 - 2 * MARGIN);
+        let note_h = style::text_size("Hg", style::NOTE).1 + 12;
+        Layout {
+            plot,
+            header: title_h + note_h + legend_h + MARGIN / 2,
+            legend,
+            theta: Axis::angle(theta, 8, "θm (deg)"),
+            full: Axis::linear(full, 7, "Γcoup (N·m)"),
+            zoom: Axis::linear(zoom, 8, "Γcoup (N·m)"),
+        }
+    }
+
+    fn draw_panel<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        panel: &ResidualPanel,
+        zoomed: bool,
+    ) -> DrawResult<DB> {
+        let caption = if zoomed {
+            format!("{}: with compensator (zoom)", panel.title)
+        } else {
+            format!("{}: full scale", panel.title)
+        };
+        let mut chart = chart::build(
+            area,
+            &Frame {
+                caption: &caption,
+                x: &self.theta,
+                y: if zoomed { &self.zoom } else { &self.full },
+                x_desc: true,
+            },
+        )?;
+        // Zero reference.
+        chart.draw_series(std::iter::once(PathElement::new(
+            [(self.theta.range.start, 0.0), (self.theta.range.end, 0.0)],
+            style::GREY.stroke_width(1),
+        )))?;
+
+        // Uncompensated first, then the fixed design, then candidates from the last rank to #1,
+        // so the best design is drawn on top.
+        let mut order: Vec<&Series> = panel
+            .series
+            .iter()
+            .filter(|s| !zoomed || s.kind != SeriesKind::Uncompensated)
+            .collect();
+        order.sort_by_key(|s| match s.kind {
+            SeriesKind::Uncompensated => (0, 0),
+            SeriesKind::Fixed => (1, 0),
+            SeriesKind::Candidate(r) => (2, usize::MAX - r),
+        });
+        for s in order {
+            let (color, width, dashed) = line_style(s.kind);
+            let st = color.stroke_width(width);
+            for run in finite_runs(&s.points) {
+                if run.len() == 1 {
+                    chart.draw_series(std::iter::once(Circle::new(run[0], 4, color.filled())))?;
+                } else if dashed {
+                    chart.draw_series(DashedLineSeries::new(run.iter().copied(), 14, 8, st))?;
+                } else {
+                    chart.draw_series(LineSeries::new(run.iter().copied(), st))?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Figure for Layout<'_> {
+    fn size(&self) -> (u32, u32) {
+        let rows = self.plot.panels.len().max(1) as u32;
+        // One payload gets a taller row rather than a letterbox.
+        let body = (rows * ROW_HEIGHT).max(MIN_BODY_HEIGHT);
+        (WIDTH, self.header as u32 + body + MARGIN as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        use plotters::style::text_anchor::{HPos, Pos, VPos};
+        root.fill(&WHITE)?;
+        let (w, _) = self.size();
+        let mut y = MARGIN;
+        root.draw(&Text::new(
+            self.plot.title.clone(),
+            (w as i32 / 2, y),
+            bold(style::TITLE)
+                .color(&INK)
+                .pos(Pos::new(HPos::Center, VPos::Top)),
+        ))?;
+        y += style::text_size("Hg", style::TITLE).1 + MARGIN;
+        root.draw(&Text::new(
+            "Left: every curve at full scale. Right: the compensated curves only, on one zoomed \
+             scale shared by all payloads.",
+            (MARGIN, y),
+            font(style::NOTE).color(&style::GREY),
+        ))?;
+        y += style::text_size("Hg", style::NOTE).1 + 12;
+        style::draw_flow(root, &self.legend, (MARGIN, y), w as i32 - 2 * MARGIN)?;
+
+        let (_, body) = root.split_vertically(self.header);
+        let body = body.margin(0, MARGIN, 0, 0);
+        if self.plot.panels.is_empty() {
+            return body.draw(&Text::new(
+                "no data",
+                (w as i32 / 2, MIN_BODY_HEIGHT as i32 / 2),
+                font(style::CAPTION)
+                    .color(&style::GREY)
+                    .pos(Pos::new(HPos::Center, VPos::Center)),
+            ));
+        }
+        let rows = body.split_evenly((self.plot.panels.len(), 1));
+        for (row, panel) in rows.iter().zip(&self.plot.panels) {
+            let (left, right) = row.split_horizontally((w as f64 * 0.4) as i32);
+            self.draw_panel(&left, panel, false)?;
+            self.draw_panel(&right, panel, true)?;
+        }
+        Ok(())
+    }
+}

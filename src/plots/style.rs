@@ -1,0 +1,282 @@
+//! Shared look: font sizes, colours, markers and a legend drawn outside the plotting areas (so it
+//! never covers data).
+//!
+//! Sizes are plotters' nominal sizes: ab_glyph draws glyphs at size/1.24 pixels per em.
+
+use plotters::coord::Shift;
+use plotters::element::{ComposedElement, DashedPathElement, EmptyElement, PathElement, Polygon};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{FontDesc, FontFamily, FontStyle};
+
+use super::font::FAMILY;
+use super::render::DrawResult;
+
+pub(crate) const TITLE: f64 = 40.0;
+pub(crate) const CAPTION: f64 = 30.0;
+pub(crate) const AXIS_DESC: f64 = 26.0;
+pub(crate) const TICK: f64 = 22.0;
+pub(crate) const LEGEND: f64 = 24.0;
+pub(crate) const NOTE: f64 = 20.0;
+
+pub(crate) fn font(size: f64) -> FontDesc<'static> {
+    FontDesc::new(FontFamily::Name(FAMILY), size, FontStyle::Normal)
+}
+
+pub(crate) fn bold(size: f64) -> FontDesc<'static> {
+    FontDesc::new(FontFamily::Name(FAMILY), size, FontStyle::Bold)
+}
+
+/// Room for text, in pixels: Noto Sans's width plus a margin for the wider fallback font an SVG
+/// viewer may use (DejaVu Sans is about 10–15 % wider). Zero if the font cannot lay it out (never
+/// fails a plot).
+pub(crate) fn text_size(text: &str, size: f64) -> (i32, i32) {
+    font(size)
+        .box_size(text)
+        .map_or((0, 0), |(w, h)| ((w as f64 * 1.15).ceil() as i32, h as i32))
+}
+
+pub(crate) const INK: RGBColor = RGBColor(30, 30, 30);
+pub(crate) const GRID: RGBColor = RGBColor(225, 225, 225);
+pub(crate) const GREY: RGBColor = RGBColor(140, 140, 140);
+
+/// Tableau 10 without its grey: distinct on screen and in print.
+pub(crate) const PALETTE: [RGBColor; 9] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+pub(crate) fn palette(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+/// Marker shapes, in the order they are handed out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Shape {
+    Circle,
+    Triangle,
+    Square,
+    Diamond,
+    InvTriangle,
+    Pentagon,
+}
+
+impl Shape {
+    pub(crate) fn nth(i: usize) -> Shape {
+        const ALL: [Shape; 6] = [
+            Shape::Circle,
+            Shape::Triangle,
+            Shape::Square,
+            Shape::Diamond,
+            Shape::InvTriangle,
+            Shape::Pentagon,
+        ];
+        ALL[i % ALL.len()]
+    }
+
+    /// Vertices around (0, 0), in pixels, for a marker of about `r` pixels radius.
+    fn vertices(self, r: f64) -> Vec<(i32, i32)> {
+        let ring = |n: usize, start_deg: f64, r: f64| -> Vec<(i32, i32)> {
+            (0..n)
+                .map(|k| {
+                    let a = (start_deg + 360.0 * k as f64 / n as f64).to_radians();
+                    ((r * a.cos()).round() as i32, (-r * a.sin()).round() as i32)
+                })
+                .collect()
+        };
+        match self {
+            Shape::Circle => ring(20, 0.0, r),
+            Shape::Triangle => ring(3, 90.0, r * 1.25),
+            Shape::Square => ring(4, 45.0, r * 1.2),
+            Shape::Diamond => ring(4, 0.0, r * 1.3),
+            Shape::InvTriangle => ring(3, -90.0, r * 1.25),
+            Shape::Pentagon => ring(5, 90.0, r * 1.15),
+        }
+    }
+}
+
+/// A marker element at `at` (in the chart's coordinates): filled with a thin dark outline, or
+/// hollow (white inside, thick coloured outline).
+pub(crate) type Marker<C, DB> =
+    ComposedElement<C, DB, Polygon<(i32, i32)>, PathElement<(i32, i32)>>;
+
+pub(crate) fn marker<C, DB: DrawingBackend>(
+    at: C,
+    shape: Shape,
+    r: f64,
+    color: RGBColor,
+    filled: bool,
+) -> Marker<C, DB> {
+    let v = shape.vertices(r);
+    let mut outline = v.clone();
+    outline.push(v[0]);
+    let (fill, edge, width) = if filled {
+        (color, INK, 1)
+    } else {
+        (WHITE, color, 3)
+    };
+    EmptyElement::at(at)
+        + Polygon::new(v, fill.filled())
+        + PathElement::new(outline, edge.stroke_width(width))
+}
+
+/// What a legend entry shows before its label.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Swatch {
+    Line {
+        color: RGBColor,
+        width: u32,
+        dashed: bool,
+    },
+    Marker {
+        shape: Shape,
+        color: RGBColor,
+        filled: bool,
+    },
+}
+
+#[derive(Debug, Clone)]
+pub(crate) struct LegendEntry {
+    pub label: String,
+    pub swatch: Swatch,
+}
+
+impl LegendEntry {
+    pub(crate) fn line(
+        label: impl Into<String>,
+        color: RGBColor,
+        width: u32,
+        dashed: bool,
+    ) -> Self {
+        LegendEntry {
+            label: label.into(),
+            swatch: Swatch::Line {
+                color,
+                width,
+                dashed,
+            },
+        }
+    }
+
+    pub(crate) fn marker(
+        label: impl Into<String>,
+        shape: Shape,
+        color: RGBColor,
+        filled: bool,
+    ) -> Self {
+        LegendEntry {
+            label: label.into(),
+            swatch: Swatch::Marker {
+                shape,
+                color,
+                filled,
+            },
+        }
+    }
+}
+
+const SWATCH_W: i32 = 44;
+const SWATCH_GAP: i32 = 10;
+const ENTRY_GAP: i32 = 36;
+
+fn row_height() -> i32 {
+    text_size("Hg", LEGEND).1.max(16) + 14
+}
+
+fn entry_width(e: &LegendEntry) -> i32 {
+    SWATCH_W + SWATCH_GAP + text_size(&e.label, LEGEND).0
+}
+
+/// Entries laid out left to right, wrapping at `width`: the (x, y) of each, and the total height.
+fn flow(entries: &[LegendEntry], width: i32) -> (Vec<(i32, i32)>, i32) {
+    let (mut x, mut y, h) = (0, 0, row_height());
+    let mut at = Vec::with_capacity(entries.len());
+    for e in entries {
+        let w = entry_width(e);
+        if x > 0 && x + w > width {
+            x = 0;
+            y += h;
+        }
+        at.push((x, y));
+        x += w + ENTRY_GAP;
+    }
+    (at, if entries.is_empty() { 0 } else { y + h })
+}
+
+/// Height a flowing legend of `entries` needs at `width` pixels.
+pub(crate) fn flow_height(entries: &[LegendEntry], width: i32) -> i32 {
+    flow(entries, width).1
+}
+
+/// Width of a one-entry-per-row legend.
+pub(crate) fn column_width(entries: &[LegendEntry]) -> i32 {
+    entries.iter().map(entry_width).max().unwrap_or(0)
+}
+
+/// Draw a flowing legend with its top-left corner at `origin` (pixels of `area`).
+pub(crate) fn draw_flow<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+    origin: (i32, i32),
+    width: i32,
+) -> DrawResult<DB> {
+    let (at, _) = flow(entries, width);
+    for (e, (x, y)) in entries.iter().zip(at) {
+        draw_entry(area, e, (origin.0 + x, origin.1 + y))?;
+    }
+    Ok(())
+}
+
+/// Draw a one-entry-per-row legend with its top-left corner at `origin`.
+pub(crate) fn draw_column<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+    origin: (i32, i32),
+) -> DrawResult<DB> {
+    for (i, e) in entries.iter().enumerate() {
+        draw_entry(area, e, (origin.0, origin.1 + i as i32 * row_height()))?;
+    }
+    Ok(())
+}
+
+fn draw_entry<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    e: &LegendEntry,
+    (x, y): (i32, i32),
+) -> DrawResult<DB> {
+    let mid = y + row_height() / 2;
+    match e.swatch {
+        Swatch::Line {
+            color,
+            width,
+            dashed,
+        } => {
+            let style = color.stroke_width(width);
+            let ends = [(x, mid), (x + SWATCH_W, mid)];
+            if dashed {
+                area.draw(&DashedPathElement::new(ends, 9, 6, style))?;
+            } else {
+                area.draw(&PathElement::new(ends, style))?;
+            }
+        }
+        Swatch::Marker {
+            shape,
+            color,
+            filled,
+        } => area.draw(&marker((x + SWATCH_W / 2, mid), shape, 8.0, color, filled))?,
+    }
+    area.draw(&Text::new(
+        e.label.clone(),
+        (x + SWATCH_W + SWATCH_GAP, mid),
+        font(LEGEND)
+            .color(&INK)
+            .pos(Pos::new(HPos::Left, VPos::Center)),
+    ))
+}

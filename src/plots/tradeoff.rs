@@ -1,0 +1,349 @@
+//! The sweep's trade-off: worst static residual against RMS motor torque, one marker per spring
+//! count, the Pareto front of the passing candidates as a step line.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::chart::{self, Axis, Frame};
+use super::font;
+use super::range::padded;
+use super::render::{render, DrawResult, Figure, Rendered};
+use super::style::{self, bold, font as text, marker, palette, LegendEntry, Shape, INK};
+use crate::error::Error;
+
+/// One candidate of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TradeoffPoint {
+    /// e.g. `#1 McMaster 9654K497 ×2/side`; written next to the Pareto-optimal points.
+    pub label: String,
+    pub springs_per_side: usize,
+    pub worst_residual_nm: f64,
+    pub rms_motor_torque_nm: f64,
+    /// Passed the dynamic check; failures are drawn hollow and kept off the front.
+    pub passes: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct TradeoffPlot {
+    pub title: String,
+    pub points: Vec<TradeoffPoint>,
+}
+
+/// Indices of the Pareto-optimal points when minimising both coordinates, in increasing x
+/// (hence decreasing y). Points with a non-finite coordinate are ignored; of identical points
+/// only the first is kept.
+pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len())
+        .filter(|&i| points[i].0.is_finite() && points[i].1.is_finite())
+        .collect();
+    // Stable sort: equal points keep index order, so the first one is the one kept.
+    order.sort_by(|&a, &b| {
+        let (pa, pb) = (points[a], points[b]);
+        pa.0.total_cmp(&pb.0).then(pa.1.total_cmp(&pb.1))
+    });
+    let mut best_y = f64::INFINITY;
+    order
+        .into_iter()
+        .filter(|&i| {
+            let keep = points[i].1 < best_y;
+            best_y = best_y.min(points[i].1);
+            keep
+        })
+        .collect()
+}
+
+/// Render the trade-off scatter. Candidates with a non-finite coordinate are left out.
+pub fn tradeoff(plot: &TradeoffPlot) -> Result<Rendered, Error> {
+    font::ensure_registered()?; // the layout measures text
+    render(&Layout::new(plot))
+}
+
+const WIDTH: u32 = 1500;
+const HEIGHT: u32 = 1050;
+const MARGIN: i32 = 24;
+const MARKER_R: f64 = 8.0;
+/// At most this many front designs are named (lowest residual first).
+const MAX_FRONT_LABELS: usize = 8;
+
+struct Layout<'a> {
+    plot: &'a TradeoffPlot,
+    /// The finite candidates.
+    points: Vec<&'a TradeoffPoint>,
+    /// Distinct spring counts, ascending: the i-th gets marker `Shape::nth(i)`.
+    counts: Vec<usize>,
+    /// Indices into `points`, in increasing residual.
+    front: Vec<usize>,
+    x: Axis,
+    y: Axis,
+    legend: Vec<LegendEntry>,
+    header: i32,
+}
+
+fn springs(n: usize) -> String {
+    format!("{n} spring{}/side", if n == 1 { "" } else { "s" })
+}
+
+impl<'a> Layout<'a> {
+    fn new(plot: &'a TradeoffPlot) -> Layout<'a> {
+        let points: Vec<&TradeoffPoint> = plot
+            .points
+            .iter()
+            .filter(|p| p.worst_residual_nm.is_finite() && p.rms_motor_torque_nm.is_finite())
+            .collect();
+        let mut counts: Vec<usize> = points.iter().map(|p| p.springs_per_side).collect();
+        counts.sort_unstable();
+        counts.dedup();
+        // The front of the passing candidates: a failed design is not an option.
+        let passing: Vec<usize> = (0..points.len()).filter(|&i| points[i].passes).collect();
+        let xy: Vec<(f64, f64)> = passing
+            .iter()
+            .map(|&i| (points[i].worst_residual_nm, points[i].rms_motor_torque_nm))
+            .collect();
+        let front = pareto_front(&xy).into_iter().map(|k| passing[k]).collect();
+
+        let mut legend: Vec<LegendEntry> = counts
+            .iter()
+            .enumerate()
+            .map(|(i, &n)| LegendEntry::marker(springs(n), Shape::nth(i), palette(i), true))
+            .collect();
+        if points.iter().any(|p| !p.passes) {
+            legend.push(LegendEntry::marker(
+                "hollow: fails the dynamic check",
+                Shape::Circle,
+                style::GREY,
+                false,
+            ));
+        }
+        legend.push(LegendEntry::line(
+            "Pareto front (passing designs)",
+            INK,
+            2,
+            false,
+        ));
+        let title_h = style::text_size("Hg", style::TITLE).1 + 2 * MARGIN;
+        let header = title_h + style::flow_height(&legend, WIDTH as i32 - 2 * MARGIN) + MARGIN;
+        Layout {
+            plot,
+            x: Axis::linear(
+                padded(points.iter().map(|p| p.worst_residual_nm), 0.08),
+                8,
+                "worst static residual (N·m)",
+            ),
+            y: Axis::linear(
+                padded(points.iter().map(|p| p.rms_motor_torque_nm), 0.08),
+                8,
+                "RMS motor torque (N·m)",
+            ),
+            points,
+            counts,
+            front,
+            legend,
+            header,
+        }
+    }
+
+    fn shape_of(&self, p: &TradeoffPoint) -> (Shape, RGBColor) {
+        let i = self
+            .counts
+            .binary_search(&p.springs_per_side)
+            .unwrap_or_default();
+        (Shape::nth(i), palette(i))
+    }
+
+    fn draw_front<DB: DrawingBackend>(&self, chart: &mut chart::Chart<'_, DB>) -> DrawResult<DB> {
+        let xy = |i: usize| {
+            let p = self.points[i];
+            (p.worst_residual_nm, p.rms_motor_torque_nm)
+        };
+        let Some(&first) = self.front.first() else {
+            return Ok(());
+        };
+        // The boundary of the dominated region: down from the top edge, then steps, then out to
+        // the right edge.
+        let mut path = vec![(xy(first).0, self.y.range.end)];
+        let mut prev_y = self.y.range.end;
+        for &i in &self.front {
+            let (x, y) = xy(i);
+            path.push((x, prev_y));
+            path.push((x, y));
+            prev_y = y;
+        }
+        path.push((self.x.range.end, prev_y));
+        chart.draw_series(std::iter::once(PathElement::new(path, INK.stroke_width(2))))?;
+        Ok(())
+    }
+}
+
+impl Layout<'_> {
+    /// Name the front's designs, lowest residual first, where a label fits inside the plot
+    /// without covering another label or a front marker; the others stay unnamed.
+    fn label_front<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        chart: &chart::Chart<'_, DB>,
+    ) -> DrawResult<DB> {
+        let (xs, ys) = chart.plotting_area().get_pixel_range();
+        let inside =
+            |r: &Rect| r.x0 >= xs.start && r.x1 <= xs.end && r.y0 >= ys.start && r.y1 <= ys.end;
+        let centres: Vec<(i32, i32)> = self
+            .front
+            .iter()
+            .map(|&i| {
+                let p = self.points[i];
+                chart.backend_coord(&(p.worst_residual_nm, p.rms_motor_torque_nm))
+            })
+            .collect();
+        let r = MARKER_R as i32 + 2;
+        let mut taken: Vec<Rect> = centres
+            .iter()
+            .map(|&(x, y)| Rect::new(x - r, y - r, 2 * r, 2 * r))
+            .collect();
+        let gap = MARKER_R as i32 + 4;
+        for (&i, &(x, y)) in self.front.iter().zip(&centres).take(MAX_FRONT_LABELS) {
+            let label = &self.points[i].label;
+            let (w, h) = style::text_size(label, style::NOTE);
+            let spots = [
+                Rect::new(x + gap, y - gap - h, w, h),
+                Rect::new(x + gap, y + gap, w, h),
+                Rect::new(x - gap - w, y - gap - h, w, h),
+                Rect::new(x - gap - w, y + gap, w, h),
+            ];
+            let Some(spot) = spots
+                .into_iter()
+                .find(|s| inside(s) && !taken.iter().any(|t| t.overlaps(s)))
+            else {
+                continue;
+            };
+            // A light backing keeps the text readable over other candidates' markers.
+            root.draw(&Rectangle::new(
+                [(spot.x0 - 3, spot.y0 - 2), (spot.x1 + 3, spot.y1 + 4)],
+                WHITE.mix(0.8).filled(),
+            ))?;
+            root.draw(&Text::new(
+                label.clone(),
+                (spot.x0, spot.y0),
+                text(style::NOTE).color(&INK),
+            ))?;
+            taken.push(spot);
+        }
+        Ok(())
+    }
+}
+
+/// A pixel rectangle.
+#[derive(Debug, Clone, Copy)]
+struct Rect {
+    x0: i32,
+    y0: i32,
+    x1: i32,
+    y1: i32,
+}
+
+impl Rect {
+    fn new(x: i32, y: i32, w: i32, h: i32) -> Rect {
+        Rect {
+            x0: x,
+            y0: y,
+            x1: x + w,
+            y1: y + h,
+        }
+    }
+
+    fn overlaps(&self, o: &Rect) -> bool {
+        self.x0 < o.x1 && o.x0 < self.x1 && self.y0 < o.y1 && o.y0 < self.y1
+    }
+}
+
+impl Figure for Layout<'_> {
+    fn size(&self) -> (u32, u32) {
+        (WIDTH, HEIGHT)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        root.fill(&WHITE)?;
+        root.draw(&Text::new(
+            self.plot.title.clone(),
+            (WIDTH as i32 / 2, MARGIN),
+            bold(style::TITLE)
+                .color(&INK)
+                .pos(Pos::new(HPos::Center, VPos::Top)),
+        ))?;
+        let title_h = style::text_size("Hg", style::TITLE).1 + 2 * MARGIN;
+        style::draw_flow(
+            root,
+            &self.legend,
+            (MARGIN, title_h),
+            WIDTH as i32 - 2 * MARGIN,
+        )?;
+        let (_, body) = root.split_vertically(self.header);
+        let body = body.margin(0, MARGIN, 0, MARGIN);
+        let mut chart = chart::build(
+            &body,
+            &Frame {
+                caption: "",
+                x: &self.x,
+                y: &self.y,
+                x_desc: true,
+            },
+        )?;
+        self.draw_front(&mut chart)?;
+        // Failures first, so passing designs are drawn over them.
+        let mut order: Vec<&TradeoffPoint> = self.points.clone();
+        order.sort_by_key(|p| p.passes);
+        chart.draw_series(order.iter().map(|p| {
+            let (shape, color) = self.shape_of(p);
+            marker(
+                (p.worst_residual_nm, p.rms_motor_torque_nm),
+                shape,
+                MARKER_R,
+                color,
+                p.passes,
+            )
+        }))?;
+        self.label_front(root, &chart)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn front_of_a_staircase_and_dominated_points() {
+        // 0, 1, 2 form the front; 3 is dominated by 1; 4 by 2 (same y, larger x).
+        let p = [(1.0, 5.0), (2.0, 3.0), (4.0, 1.0), (3.0, 4.0), (5.0, 1.0)];
+        assert_eq!(pareto_front(&p), vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn front_is_sorted_by_x_whatever_the_input_order() {
+        let p = [(4.0, 1.0), (1.0, 5.0), (2.0, 3.0)];
+        assert_eq!(pareto_front(&p), vec![1, 2, 0]);
+    }
+
+    #[test]
+    fn one_point_dominating_all_is_the_whole_front() {
+        let p = [(2.0, 2.0), (0.5, 0.5), (1.0, 3.0), (3.0, 1.0)];
+        assert_eq!(pareto_front(&p), vec![1]);
+    }
+
+    #[test]
+    fn same_x_keeps_the_lower_y_and_duplicates_keep_the_first() {
+        let p = [(1.0, 2.0), (1.0, 1.0), (1.0, 1.0), (0.0, 3.0)];
+        assert_eq!(pareto_front(&p), vec![3, 1]);
+    }
+
+    #[test]
+    fn non_finite_points_are_ignored_and_empty_is_empty() {
+        let p = [
+            (f64::NAN, 0.0),
+            (1.0, f64::INFINITY),
+            (2.0, 2.0),
+            (-f64::INFINITY, 0.0),
+        ];
+        assert_eq!(pareto_front(&p), vec![2]);
+        assert!(pareto_front(&[]).is_empty());
+    }
+}

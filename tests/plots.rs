@@ -1,0 +1,396 @@
+//! The plots: files are produced and valid (PNG signature, size and dimensions; SVG well-formed
+//! with its axis labels), degenerate data renders without panicking, and `evaluate` writes its
+//! plot where it should. No pixel tests.
+
+use std::path::{Path, PathBuf};
+
+use gravcomp::design::Design;
+use gravcomp::error::Error;
+use gravcomp::evaluate;
+use gravcomp::output::OutputDir;
+use gravcomp::plots::{
+    self, names, Rendered, ResidualPanel, ResidualPlot, Series, SeriesKind, SimulationSeries,
+    TradeoffPlot, TradeoffPoint,
+};
+
+fn design_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("designs/cambera2018.toml")
+}
+
+/// Checks that `svg` is one well-formed `<svg>` element: every tag closed in order, attribute
+/// values quoted, no raw `<` or stray `&` in text. Enough for what plotters writes.
+fn assert_well_formed_svg(svg: &str) {
+    let body = svg.trim();
+    let body = match body.strip_prefix("<?xml") {
+        Some(rest) => &rest[rest.find("?>").expect("XML declaration is closed") + 2..],
+        None => body,
+    }
+    .trim_start();
+    assert!(
+        body.starts_with("<svg"),
+        "does not start with <svg: {:.80}",
+        body
+    );
+    assert!(body.ends_with("</svg>"), "does not end with </svg>");
+
+    let mut stack: Vec<&str> = Vec::new();
+    let mut rest = body;
+    while let Some(open) = rest.find('<') {
+        check_text(&rest[..open]);
+        let close = rest[open..].find('>').expect("unclosed tag") + open;
+        let tag = &rest[open + 1..close];
+        assert!(!tag.contains('<'), "'<' inside a tag: {tag:.80}");
+        assert_eq!(
+            tag.matches('"').count() % 2,
+            0,
+            "unbalanced quotes: {tag:.80}"
+        );
+        if let Some(name) = tag.strip_prefix('/') {
+            assert_eq!(stack.pop(), Some(name.trim()), "mismatched </{name}>");
+        } else if !tag.ends_with('/') {
+            let name = tag.split_whitespace().next().expect("tag has a name");
+            stack.push(name);
+        }
+        rest = &rest[close + 1..];
+        if stack.is_empty() {
+            assert!(rest.trim().is_empty(), "content after </svg>");
+        }
+    }
+    assert!(stack.is_empty(), "unclosed elements: {stack:?}");
+}
+
+fn check_text(text: &str) {
+    for (i, _) in text.match_indices('&') {
+        let entity = &text[i..text[i..].find(';').map_or(text.len(), |j| i + j + 1)];
+        assert!(
+            ["&amp;", "&lt;", "&gt;", "&quot;", "&apos;"].contains(&entity)
+                || entity.starts_with("&#"),
+            "stray & in text: {entity:.20}"
+        );
+    }
+}
+
+fn assert_valid(r: &Rendered, labels: &[&str]) {
+    assert!(r.png.starts_with(b"\x89PNG\r\n\x1a\n"), "no PNG signature");
+    assert!(
+        r.png.len() > 10_000,
+        "PNG suspiciously small: {} bytes",
+        r.png.len()
+    );
+    let img = image::load_from_memory_with_format(&r.png, image::ImageFormat::Png)
+        .expect("the PNG decodes");
+    assert!(
+        img.width() >= 1200 && img.height() >= 800,
+        "PNG is {}×{}",
+        img.width(),
+        img.height()
+    );
+    assert_well_formed_svg(&r.svg);
+    for label in labels {
+        assert!(r.svg.contains(label), "SVG lacks {label:?}");
+    }
+}
+
+fn evaluation() -> evaluate::Evaluation {
+    let design = Design::load(&design_path()).unwrap();
+    let spring = gravcomp::cli::fixed_spring(&design).unwrap();
+    evaluate::evaluate(&design, spring).unwrap()
+}
+
+fn sine(n: usize, amp: f64) -> Vec<(f64, f64)> {
+    (0..n)
+        .map(|i| {
+            let t = 90.0 + 180.0 * i as f64 / (n.max(2) - 1) as f64;
+            (t, amp * (t - 90.0).to_radians().sin())
+        })
+        .collect()
+}
+
+fn simulation(n: usize) -> SimulationSeries {
+    let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+    let f = |k: f64| t.iter().map(|t| k * (3.0 * t).sin()).collect::<Vec<_>>();
+    SimulationSeries {
+        title: "test move".into(),
+        theta_m_deg: f(45.0),
+        theta_t_deg: f(45.5),
+        tip_error_mm: f(4.0),
+        gamma_coup_nm: f(5.0),
+        gamma_a_nm: f(4.0),
+        gamma_m_nm: f(30.0),
+        t_s: t,
+        peak_torque_nm: 157.0,
+        continuous_torque_nm: 108.0,
+    }
+}
+
+fn point(label: &str, n: usize, x: f64, y: f64, passes: bool) -> TradeoffPoint {
+    TradeoffPoint {
+        label: label.into(),
+        springs_per_side: n,
+        worst_residual_nm: x,
+        rms_motor_torque_nm: y,
+        passes,
+    }
+}
+
+#[test]
+fn residual_plot_of_the_shipped_design_is_valid() {
+    let plot = evaluation().residual_plot();
+    assert_eq!(plot.panels.len(), 3);
+    let r = plots::residual_torque(&plot).unwrap();
+    assert_valid(
+        &r,
+        &[
+            "θm (deg)",
+            "Γcoup (N·m)",
+            "No compensator",
+            "Payload 2.13 kg (tuned)",
+        ],
+    );
+}
+
+#[test]
+fn simulation_plot_is_valid() {
+    let r = plots::simulation(&simulation(400)).unwrap();
+    assert_valid(
+        &r,
+        &[
+            "t (s)",
+            "angle (deg)",
+            "tip error (mm)",
+            "torque (N·m)",
+            "Γm (N·m)",
+            "± peak (157 N·m)",
+        ],
+    );
+}
+
+#[test]
+fn tradeoff_plot_is_valid() {
+    let points = vec![
+        point("#1 A ×1/side", 1, 5.5, 25.0, true),
+        point("#2 B ×2/side", 2, 6.0, 23.0, true),
+        point("#3 C ×3/side", 3, 7.0, 22.0, false),
+        point("#4 D ×2/side", 2, 8.0, 24.0, true),
+    ];
+    let r = plots::tradeoff(&TradeoffPlot {
+        title: "trade-off".into(),
+        points,
+    })
+    .unwrap();
+    assert_valid(
+        &r,
+        &[
+            "worst static residual (N·m)",
+            "RMS motor torque (N·m)",
+            "2 springs/side",
+            "hollow: fails the dynamic check",
+            "#1 A ×1/side",
+        ],
+    );
+}
+
+#[test]
+fn rendered_plots_are_written_under_their_stable_names() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = OutputDir::create(tmp.path()).unwrap();
+    let r = plots::simulation(&simulation(50)).unwrap();
+    let [png, svg] = r.write(&dir, names::SIMULATION).unwrap();
+    assert_eq!(png, tmp.path().join("simulation.png"));
+    assert_eq!(svg, tmp.path().join("simulation.svg"));
+    assert_eq!(std::fs::read(&png).unwrap(), r.png);
+    assert_eq!(std::fs::read_to_string(&svg).unwrap(), r.svg);
+    let mut names: Vec<_> = std::fs::read_dir(tmp.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["simulation.png", "simulation.svg"],
+        "no temp file left"
+    );
+}
+
+#[test]
+fn degenerate_residual_data_renders() {
+    let series = |kind, points| Series {
+        label: format!("{kind:?}"),
+        kind,
+        points,
+    };
+    let r = plots::residual_torque(&ResidualPlot {
+        title: "nothing".into(),
+        panels: vec![],
+    })
+    .unwrap();
+    assert_valid(&r, &["no data"]);
+    let cases = vec![
+        vec![ResidualPanel {
+            title: "no series".into(),
+            series: vec![],
+        }],
+        vec![ResidualPanel {
+            title: "empty, single, constant, NaN, infinite, huge".into(),
+            series: vec![
+                series(SeriesKind::Uncompensated, vec![]),
+                series(SeriesKind::Fixed, vec![(180.0, 0.5)]),
+                series(
+                    SeriesKind::Candidate(1),
+                    vec![(90.0, 1.0), (180.0, 1.0), (270.0, 1.0)],
+                ),
+                series(SeriesKind::Candidate(2), vec![(f64::NAN, f64::NAN); 5]),
+                series(
+                    SeriesKind::Candidate(3),
+                    vec![
+                        (100.0, f64::INFINITY),
+                        (110.0, -f64::INFINITY),
+                        (120.0, 2.0),
+                    ],
+                ),
+                series(
+                    SeriesKind::Candidate(0),
+                    vec![(90.0, 1e300), (91.0, -1e300)],
+                ),
+            ],
+        }],
+        vec![ResidualPanel {
+            title: "only uncompensated, one angle".into(),
+            series: vec![series(SeriesKind::Uncompensated, vec![(180.0, -45.0); 3])],
+        }],
+        // Many candidates: colours cycle, the legend wraps.
+        vec![ResidualPanel {
+            title: "many".into(),
+            series: (1..=25)
+                .map(|r| series(SeriesKind::Candidate(r), sine(181, r as f64 * 0.1)))
+                .collect(),
+        }],
+    ];
+    for panels in cases {
+        let r = plots::residual_torque(&ResidualPlot {
+            title: String::new(),
+            panels,
+        })
+        .unwrap();
+        assert_valid(&r, &["θm (deg)"]);
+    }
+}
+
+#[test]
+fn degenerate_simulation_data_renders_and_mismatched_lengths_are_refused() {
+    for n in [0, 1, 2] {
+        let r = plots::simulation(&simulation(n)).unwrap();
+        assert_valid(&r, &["t (s)"]);
+    }
+    let mut s = simulation(100);
+    s.peak_torque_nm = f64::NAN;
+    s.continuous_torque_nm = 0.0;
+    for v in s.gamma_a_nm.iter_mut().step_by(3) {
+        *v = f64::NAN;
+    }
+    s.tip_error_mm.iter_mut().for_each(|v| *v = 2.0);
+    s.theta_t_deg.iter_mut().for_each(|v| *v = f64::INFINITY);
+    let r = plots::simulation(&s).unwrap();
+    assert!(!r.svg.contains("± peak"), "a NaN limit is not drawn");
+
+    let mut bad = simulation(10);
+    bad.gamma_m_nm.pop();
+    match plots::simulation(&bad) {
+        Err(Error::Internal(m)) => assert!(m.contains("gamma_m_nm"), "{m}"),
+        other => panic!("expected an internal error, got {:?}", other.map(|_| ())),
+    }
+}
+
+#[test]
+fn degenerate_tradeoff_data_renders() {
+    let cases = vec![
+        vec![],
+        vec![point("only", 1, 5.0, 20.0, true)],
+        vec![
+            point("fails", 2, 5.0, 20.0, false),
+            point("fails too", 2, 5.0, 20.0, false),
+        ],
+        vec![
+            point("nan", 1, f64::NAN, 1.0, true),
+            point("inf", 1, 1.0, f64::INFINITY, true),
+            point("zero springs", 0, 0.0, 0.0, true),
+        ],
+        // More spring counts than marker shapes: shapes and colours cycle.
+        (0..40)
+            .map(|i| {
+                point(
+                    &format!("#{i}"),
+                    i % 9 + 1,
+                    i as f64,
+                    40.0 - i as f64,
+                    i % 4 != 0,
+                )
+            })
+            .collect(),
+    ];
+    for points in cases {
+        let r = plots::tradeoff(&TradeoffPlot {
+            title: "t".into(),
+            points,
+        })
+        .unwrap();
+        assert_valid(&r, &["RMS motor torque (N·m)"]);
+    }
+}
+
+fn run(args: &[&str]) -> i32 {
+    gravcomp::cli::main_with_args(
+        std::iter::once("gravcomp")
+            .chain(args.iter().copied())
+            .map(Into::into),
+    )
+}
+
+#[test]
+fn evaluate_writes_its_plot_into_the_output_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("nested/out");
+    let design = design_path();
+    let code = run(&[
+        "evaluate",
+        design.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    for f in ["residual_torque.png", "residual_torque.svg"] {
+        assert!(out.join(f).metadata().unwrap().len() > 10_000, "{f}");
+    }
+}
+
+#[test]
+fn evaluate_no_plots_writes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let design = design_path();
+    let code = run(&[
+        "evaluate",
+        design.to_str().unwrap(),
+        "--no-plots",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    assert!(!out.exists());
+}
+
+#[test]
+fn evaluate_into_an_impossible_folder_is_bad_input() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("a-file");
+    std::fs::write(&file, b"x").unwrap();
+    let design = design_path();
+    let out = file.join("out");
+    let code = run(&[
+        "evaluate",
+        design.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, gravcomp::error::exit::BAD_INPUT);
+}
