@@ -55,8 +55,12 @@ pub enum Command {
 /// Where a command writes its files.
 #[derive(clap::Args, Debug, Clone)]
 pub struct OutputArgs {
-    /// Output folder [default: output/<design name>/ under the current folder].
-    #[arg(long, value_name = "DIR")]
+    /// Output folder (default: `output/<design name>/` under the current folder).
+    #[arg(
+        long,
+        value_name = "DIR",
+        help = "Output folder [default: output/<design name>/ under the current folder]"
+    )]
     pub out: Option<PathBuf>,
     /// Do not draw the plots.
     #[arg(long)]

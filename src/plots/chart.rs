@@ -8,8 +8,9 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::range::{self, Ticks};
-use super::style::{self, bold, font, GRID, INK};
+use super::range::{self, finite_runs, Ticks};
+use super::render::DrawResult;
+use super::style::{self, bold, font, Line, GRID, INK};
 
 /// A linear axis whose grid lines and labels sit exactly on our [`Ticks`].
 pub(crate) struct Coord {
@@ -118,4 +119,28 @@ pub(crate) fn build<'a, DB: DrawingBackend>(
     }
     mesh.draw()?;
     Ok(chart)
+}
+
+/// Draw `points` as a line broken at non-finite values; an isolated point becomes a dot.
+pub(crate) fn draw_curve<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    points: &[(f64, f64)],
+    line: Line,
+) -> DrawResult<DB> {
+    for run in finite_runs(points) {
+        if run.len() == 1 {
+            let dot = Circle::new(run[0], line.width + 1, line.color.filled());
+            chart.draw_series(std::iter::once(dot))?;
+        } else if line.dashed {
+            chart.draw_series(DashedLineSeries::new(
+                run.iter().copied(),
+                14,
+                8,
+                line.stroke(),
+            ))?;
+        } else {
+            chart.draw_series(LineSeries::new(run.iter().copied(), line.stroke()))?;
+        }
+    }
+    Ok(())
 }

@@ -10,9 +10,9 @@ use plotters::prelude::*;
 
 use super::chart::{self, Axis, Frame};
 use super::font;
-use super::range::{bounds, finite_runs, widen};
+use super::range::{bounds, widen};
 use super::render::{render, DrawResult, Figure, Rendered};
-use super::style::{self, bold, font, palette, LegendEntry, INK};
+use super::style::{self, bold, font, palette, LegendEntry, Line, INK};
 use crate::error::Error;
 
 /// What a curve is; decides its colour, width and drawing order.
@@ -70,11 +70,13 @@ struct Layout<'a> {
     zoom: Axis,
 }
 
-fn line_style(kind: SeriesKind) -> (RGBColor, u32, bool) {
+/// Grey for the bare arm, dashed black for the design file, a colour per rank: a design keeps its
+/// colour in every panel.
+fn line_style(kind: SeriesKind) -> Line {
     match kind {
-        SeriesKind::Uncompensated => (style::GREY, 3, false),
-        SeriesKind::Fixed => (INK, 3, true),
-        SeriesKind::Candidate(rank) => (palette(rank.saturating_sub(1)), 3, false),
+        SeriesKind::Uncompensated => Line::solid(style::GREY, 3),
+        SeriesKind::Fixed => Line::dashed(INK, 3),
+        SeriesKind::Candidate(rank) => Line::solid(palette(rank.saturating_sub(1)), 3),
     }
 }
 
@@ -100,10 +102,7 @@ impl<'a> Layout<'a> {
         seen.dedup();
         let legend: Vec<LegendEntry> = seen
             .into_iter()
-            .map(|(kind, label)| {
-                let (c, w, dashed) = line_style(kind);
-                LegendEntry::line(label, c, w, dashed)
-            })
+            .map(|(kind, label)| LegendEntry::line(label, line_style(kind)))
             .collect();
         let title_h = style::text_size("Hg", style::TITLE).1 + 2 * MARGIN;
         let legend_h = style::flow_height(&legend, WIDTH as i32 - 2 * MARGIN);
@@ -157,17 +156,7 @@ impl<'a> Layout<'a> {
             SeriesKind::Candidate(r) => (2, usize::MAX - r),
         });
         for s in order {
-            let (color, width, dashed) = line_style(s.kind);
-            let st = color.stroke_width(width);
-            for run in finite_runs(&s.points) {
-                if run.len() == 1 {
-                    chart.draw_series(std::iter::once(Circle::new(run[0], 4, color.filled())))?;
-                } else if dashed {
-                    chart.draw_series(DashedLineSeries::new(run.iter().copied(), 14, 8, st))?;
-                } else {
-                    chart.draw_series(LineSeries::new(run.iter().copied(), st))?;
-                }
-            }
+            chart::draw_curve(&mut chart, &s.points, line_style(s.kind))?;
         }
         Ok(())
     }
@@ -198,7 +187,7 @@ impl Figure for Layout<'_> {
             "Left: every curve at full scale. Right: the compensated curves only, on one zoomed \
              scale shared by all payloads.",
             (MARGIN, y),
-            font(style::NOTE).color(&style::GREY),
+            font(style::NOTE).color(&style::MUTED),
         ))?;
         y += style::text_size("Hg", style::NOTE).1 + 12;
         style::draw_flow(root, &self.legend, (MARGIN, y), w as i32 - 2 * MARGIN)?;

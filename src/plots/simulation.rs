@@ -5,9 +5,9 @@ use plotters::prelude::*;
 
 use super::chart::{self, Axis, Frame};
 use super::font;
-use super::range::{bounds, finite_runs, padded, widen};
+use super::range::{bounds, padded, widen};
 use super::render::{render, DrawResult, Figure, Rendered};
-use super::style::{self, bold, palette, LegendEntry, INK};
+use super::style::{self, bold, palette, LegendEntry, Line, INK};
 use crate::error::Error;
 
 /// A simulated move: equal-length samples, plus the motor's torque limits (N·m).
@@ -76,11 +76,11 @@ impl Panel<'_> {
         let curves = self
             .curves
             .iter()
-            .map(|c| LegendEntry::line(c.label, c.color, 3, false));
+            .map(|c| LegendEntry::line(c.label, Line::solid(c.color, 3)));
         let limits = self
             .limits
             .iter()
-            .map(|l| LegendEntry::line(l.label.clone(), l.color, 2, true));
+            .map(|l| LegendEntry::line(l.label.clone(), Line::dashed(l.color, 2)));
         curves.chain(limits).collect()
     }
 }
@@ -188,32 +188,13 @@ impl<'a> Layout<'a> {
         let (t0, t1) = (self.t.range.start, self.t.range.end);
         for l in &panel.limits {
             for v in [l.value, -l.value] {
-                chart.draw_series(DashedLineSeries::new(
-                    [(t0, v), (t1, v)],
-                    12,
-                    8,
-                    l.color.stroke_width(2),
-                ))?;
+                chart::draw_curve(&mut chart, &[(t0, v), (t1, v)], Line::dashed(l.color, 2))?;
             }
         }
+        let t = &self.sim.t_s;
         for c in &panel.curves {
-            let points: Vec<(f64, f64)> = self
-                .sim
-                .t_s
-                .iter()
-                .copied()
-                .zip(c.y.iter().copied())
-                .collect();
-            for run in finite_runs(&points) {
-                if run.len() == 1 {
-                    chart.draw_series(std::iter::once(Circle::new(run[0], 4, c.color.filled())))?;
-                } else {
-                    chart.draw_series(LineSeries::new(
-                        run.iter().copied(),
-                        c.color.stroke_width(3),
-                    ))?;
-                }
-            }
+            let points: Vec<(f64, f64)> = t.iter().copied().zip(c.y.iter().copied()).collect();
+            chart::draw_curve(&mut chart, &points, Line::solid(c.color, 3))?;
         }
         style::draw_column(&legend_area, &panel.legend(), (MARGIN, 16))
     }

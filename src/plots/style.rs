@@ -39,6 +39,8 @@ pub(crate) fn text_size(text: &str, size: f64) -> (i32, i32) {
 pub(crate) const INK: RGBColor = RGBColor(30, 30, 30);
 pub(crate) const GRID: RGBColor = RGBColor(225, 225, 225);
 pub(crate) const GREY: RGBColor = RGBColor(140, 140, 140);
+/// Secondary text: lighter than ink, still easy to read.
+pub(crate) const MUTED: RGBColor = RGBColor(85, 85, 85);
 
 /// Tableau 10 without its grey: distinct on screen and in print.
 pub(crate) const PALETTE: [RGBColor; 9] = [
@@ -102,25 +104,57 @@ impl Shape {
     }
 }
 
-/// A marker element at `at` (in the chart's coordinates): filled with a thin dark outline, or
-/// hollow (white inside, thick coloured outline).
+/// How a curve is stroked.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Line {
+    pub color: RGBColor,
+    pub width: u32,
+    pub dashed: bool,
+}
+
+impl Line {
+    pub(crate) fn solid(color: RGBColor, width: u32) -> Line {
+        Line {
+            color,
+            width,
+            dashed: false,
+        }
+    }
+
+    pub(crate) fn dashed(color: RGBColor, width: u32) -> Line {
+        Line {
+            color,
+            width,
+            dashed: true,
+        }
+    }
+
+    pub(crate) fn stroke(&self) -> ShapeStyle {
+        self.color.stroke_width(self.width)
+    }
+}
+
+/// How a point is marked: filled with a thin dark outline, or hollow (white inside, thick
+/// coloured outline).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Mark {
+    pub shape: Shape,
+    pub color: RGBColor,
+    pub filled: bool,
+}
+
+/// A marker element of about `r` pixels radius at `at` (in the coordinates it is drawn in).
 pub(crate) type Marker<C, DB> =
     ComposedElement<C, DB, Polygon<(i32, i32)>, PathElement<(i32, i32)>>;
 
-pub(crate) fn marker<C, DB: DrawingBackend>(
-    at: C,
-    shape: Shape,
-    r: f64,
-    color: RGBColor,
-    filled: bool,
-) -> Marker<C, DB> {
-    let v = shape.vertices(r);
+pub(crate) fn marker<C, DB: DrawingBackend>(at: C, mark: Mark, r: f64) -> Marker<C, DB> {
+    let v = mark.shape.vertices(r);
     let mut outline = v.clone();
-    outline.push(v[0]);
-    let (fill, edge, width) = if filled {
-        (color, INK, 1)
+    outline.extend(v.first().copied());
+    let (fill, edge, width) = if mark.filled {
+        (mark.color, INK, 1)
     } else {
-        (WHITE, color, 3)
+        (WHITE, mark.color, 3)
     };
     EmptyElement::at(at)
         + Polygon::new(v, fill.filled())
@@ -130,16 +164,8 @@ pub(crate) fn marker<C, DB: DrawingBackend>(
 /// What a legend entry shows before its label.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Swatch {
-    Line {
-        color: RGBColor,
-        width: u32,
-        dashed: bool,
-    },
-    Marker {
-        shape: Shape,
-        color: RGBColor,
-        filled: bool,
-    },
+    Line(Line),
+    Mark(Mark),
 }
 
 #[derive(Debug, Clone)]
@@ -149,35 +175,17 @@ pub(crate) struct LegendEntry {
 }
 
 impl LegendEntry {
-    pub(crate) fn line(
-        label: impl Into<String>,
-        color: RGBColor,
-        width: u32,
-        dashed: bool,
-    ) -> Self {
+    pub(crate) fn line(label: impl Into<String>, line: Line) -> Self {
         LegendEntry {
             label: label.into(),
-            swatch: Swatch::Line {
-                color,
-                width,
-                dashed,
-            },
+            swatch: Swatch::Line(line),
         }
     }
 
-    pub(crate) fn marker(
-        label: impl Into<String>,
-        shape: Shape,
-        color: RGBColor,
-        filled: bool,
-    ) -> Self {
+    pub(crate) fn mark(label: impl Into<String>, mark: Mark) -> Self {
         LegendEntry {
             label: label.into(),
-            swatch: Swatch::Marker {
-                shape,
-                color,
-                filled,
-            },
+            swatch: Swatch::Mark(mark),
         }
     }
 }
@@ -253,24 +261,15 @@ fn draw_entry<DB: DrawingBackend>(
 ) -> DrawResult<DB> {
     let mid = y + row_height() / 2;
     match e.swatch {
-        Swatch::Line {
-            color,
-            width,
-            dashed,
-        } => {
-            let style = color.stroke_width(width);
+        Swatch::Line(line) => {
             let ends = [(x, mid), (x + SWATCH_W, mid)];
-            if dashed {
-                area.draw(&DashedPathElement::new(ends, 9, 6, style))?;
+            if line.dashed {
+                area.draw(&DashedPathElement::new(ends, 9, 6, line.stroke()))?;
             } else {
-                area.draw(&PathElement::new(ends, style))?;
+                area.draw(&PathElement::new(ends, line.stroke()))?;
             }
         }
-        Swatch::Marker {
-            shape,
-            color,
-            filled,
-        } => area.draw(&marker((x + SWATCH_W / 2, mid), shape, 8.0, color, filled))?,
+        Swatch::Mark(mark) => area.draw(&marker((x + SWATCH_W / 2, mid), mark, 8.0))?,
     }
     area.draw(&Text::new(
         e.label.clone(),

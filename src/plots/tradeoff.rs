@@ -9,7 +9,9 @@ use super::chart::{self, Axis, Frame};
 use super::font;
 use super::range::padded;
 use super::render::{render, DrawResult, Figure, Rendered};
-use super::style::{self, bold, font as text, marker, palette, LegendEntry, Shape, INK};
+use super::style::{
+    self, bold, font as text, marker, palette, LegendEntry, Line, Mark, Shape, INK,
+};
 use crate::error::Error;
 
 /// One candidate of a sweep.
@@ -80,6 +82,16 @@ struct Layout<'a> {
     header: i32,
 }
 
+/// The i-th spring count's marker: shape and colour both change, so counts stay apart in grey
+/// print and for colour-blind readers.
+fn mark_of(i: usize, passes: bool) -> Mark {
+    Mark {
+        shape: Shape::nth(i),
+        color: palette(i),
+        filled: passes,
+    }
+}
+
 fn springs(n: usize) -> String {
     format!("{n} spring{}/side", if n == 1 { "" } else { "s" })
 }
@@ -105,21 +117,21 @@ impl<'a> Layout<'a> {
         let mut legend: Vec<LegendEntry> = counts
             .iter()
             .enumerate()
-            .map(|(i, &n)| LegendEntry::marker(springs(n), Shape::nth(i), palette(i), true))
+            .map(|(i, &n)| LegendEntry::mark(springs(n), mark_of(i, true)))
             .collect();
         if points.iter().any(|p| !p.passes) {
-            legend.push(LegendEntry::marker(
+            legend.push(LegendEntry::mark(
                 "hollow: fails the dynamic check",
-                Shape::Circle,
-                style::GREY,
-                false,
+                Mark {
+                    shape: Shape::Circle,
+                    color: style::GREY,
+                    filled: false,
+                },
             ));
         }
         legend.push(LegendEntry::line(
             "Pareto front (passing designs)",
-            INK,
-            2,
-            false,
+            Line::solid(INK, 2),
         ));
         let title_h = style::text_size("Hg", style::TITLE).1 + 2 * MARGIN;
         let header = title_h + style::flow_height(&legend, WIDTH as i32 - 2 * MARGIN) + MARGIN;
@@ -143,12 +155,12 @@ impl<'a> Layout<'a> {
         }
     }
 
-    fn shape_of(&self, p: &TradeoffPoint) -> (Shape, RGBColor) {
+    fn mark(&self, p: &TradeoffPoint) -> Mark {
         let i = self
             .counts
             .binary_search(&p.springs_per_side)
             .unwrap_or_default();
-        (Shape::nth(i), palette(i))
+        mark_of(i, p.passes)
     }
 
     fn draw_front<DB: DrawingBackend>(&self, chart: &mut chart::Chart<'_, DB>) -> DrawResult<DB> {
@@ -292,13 +304,10 @@ impl Figure for Layout<'_> {
         let mut order: Vec<&TradeoffPoint> = self.points.clone();
         order.sort_by_key(|p| p.passes);
         chart.draw_series(order.iter().map(|p| {
-            let (shape, color) = self.shape_of(p);
             marker(
                 (p.worst_residual_nm, p.rms_motor_torque_nm),
-                shape,
+                self.mark(p),
                 MARKER_R,
-                color,
-                p.passes,
             )
         }))?;
         self.label_front(root, &chart)?;
