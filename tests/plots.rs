@@ -329,12 +329,15 @@ fn degenerate_tradeoff_data_renders() {
             .collect(),
     ];
     for points in cases {
+        let none_pass = points.iter().all(|p| !p.passes);
         let r = plots::tradeoff(&TradeoffPlot {
             title: "t".into(),
             points,
         })
         .unwrap();
         assert_valid(&r, &["RMS motor torque (N·m)"]);
+        // No passing design, no front: its legend entry goes too.
+        assert_eq!(r.svg.contains("Pareto front"), !none_pass);
     }
 }
 

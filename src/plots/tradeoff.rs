@@ -112,7 +112,7 @@ impl<'a> Layout<'a> {
             .iter()
             .map(|&i| (points[i].worst_residual_nm, points[i].rms_motor_torque_nm))
             .collect();
-        let front = pareto_front(&xy).into_iter().map(|k| passing[k]).collect();
+        let front: Vec<usize> = pareto_front(&xy).into_iter().map(|k| passing[k]).collect();
 
         let mut legend: Vec<LegendEntry> = counts
             .iter()
@@ -129,10 +129,12 @@ impl<'a> Layout<'a> {
                 },
             ));
         }
-        legend.push(LegendEntry::line(
-            "Pareto front (passing designs)",
-            Line::solid(INK, 2),
-        ));
+        if !front.is_empty() {
+            legend.push(LegendEntry::line(
+                "Pareto front (passing designs)",
+                Line::solid(INK, 2),
+            ));
+        }
         let title_h = style::text_size("Hg", style::TITLE).1 + 2 * MARGIN;
         let header = title_h + style::flow_height(&legend, WIDTH as i32 - 2 * MARGIN) + MARGIN;
         Layout {
