@@ -11,6 +11,7 @@ use crate::design::{Design, ResolvedCompensator};
 use crate::error::{Error, InputError};
 use crate::evaluate;
 use crate::output::OutputDir;
+use crate::plots;
 use crate::report::{self, RankedFile};
 use crate::search::{self, SweepSettings};
 
@@ -56,6 +57,8 @@ pub enum Command {
         design: PathBuf,
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
+        #[command(flatten)]
+        output: OutputArgs,
     },
     /// Search the catalog for the springs and geometry that cancel gravity best; rank them.
     #[command(after_help = EXIT_CODES)]
@@ -68,9 +71,8 @@ pub enum Command {
         /// How many designs to keep (default: the design file's `search.top`).
         #[arg(long)]
         top: Option<usize>,
-        /// Output folder (default: output/<design name>).
-        #[arg(long)]
-        out: Option<PathBuf>,
+        #[command(flatten)]
+        output: OutputArgs,
         /// What goes to stdout; ranked.json and ranked.csv are always written.
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
@@ -93,6 +95,29 @@ pub enum CatalogCommand {
         /// Catalog file (TOML, `[[spring]]` records).
         file: PathBuf,
     },
+}
+
+/// Where a command writes its files.
+#[derive(clap::Args, Debug, Clone)]
+pub struct OutputArgs {
+    /// Output folder (default: `output/<design name>/` under the current folder).
+    #[arg(
+        long,
+        value_name = "DIR",
+        help = "Output folder [default: output/<design name>/ under the current folder]"
+    )]
+    pub out: Option<PathBuf>,
+    /// Do not draw the plots.
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
+impl OutputArgs {
+    /// Create and check the output folder (before any work, so a bad path fails fast).
+    pub fn create(&self, design: &Design) -> Result<OutputDir, Error> {
+        let default = || Path::new("output").join(&design.name);
+        OutputDir::create(&self.out.clone().unwrap_or_else(default))
+    }
 }
 
 /// Parse the arguments and run; returns the process exit code.
@@ -120,13 +145,17 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
 
 fn run(cli: Cli) -> Result<i32, Error> {
     match cli.command {
-        Command::Evaluate { design, format } => run_evaluate(&design, format),
+        Command::Evaluate {
+            design,
+            format,
+            output,
+        } => run_evaluate(&design, format, &output),
         Command::Catalog(CatalogCommand::Check { file }) => run_catalog_check(&file),
         Command::Sweep {
             design,
             catalog,
             top,
-            out,
+            output,
             format,
             objective,
             skip_invalid,
@@ -134,7 +163,7 @@ fn run(cli: Cli) -> Result<i32, Error> {
             design,
             catalog,
             top,
-            out,
+            output,
             format,
             objective,
             skip_invalid,
@@ -187,18 +216,25 @@ fn run_catalog_check(path: &Path) -> Result<i32, Error> {
     })
 }
 
-fn run_evaluate(path: &Path, format: Format) -> Result<i32, Error> {
+fn run_evaluate(path: &Path, format: Format, output: &OutputArgs) -> Result<i32, Error> {
+    if format == Format::Csv {
+        return Err(InputError::flag("--format", "evaluate writes table or json, not csv").into());
+    }
     let design = Design::load(path)?;
-    let fixed = fixed_compensator(&design, None)?;
-    let eval = evaluate::evaluate(&design, fixed.spring)?;
+    let spring = fixed_compensator(&design, None)?.spring;
+    // The only files evaluate writes are plots: with --no-plots no folder is made.
+    let out = (!output.no_plots)
+        .then(|| output.create(&design))
+        .transpose()?;
+    let eval = evaluate::evaluate(&design, spring)?;
+    if let Some(dir) = &out {
+        let [png, svg] = plots::residual_torque(&eval.residual_plot())?
+            .write(dir, plots::names::RESIDUAL_TORQUE)?;
+        eprintln!("wrote {} and {}", png.display(), svg.display());
+    }
     match format {
-        Format::Table => print_stdout(&evaluate::render_table(&eval)),
         Format::Json => print_stdout(&(to_json(&eval)? + "\n")),
-        Format::Csv => {
-            return Err(
-                InputError::flag("--format", "evaluate writes table or json, not csv").into(),
-            )
-        }
+        Format::Table | Format::Csv => print_stdout(&evaluate::render_table(&eval)), // csv refused above
     }
     Ok(0)
 }
@@ -240,16 +276,10 @@ struct SweepArgs {
     design: PathBuf,
     catalog: Option<PathBuf>,
     top: Option<usize>,
-    out: Option<PathBuf>,
+    output: OutputArgs,
     format: Format,
     objective: Option<ObjectiveArg>,
     skip_invalid: bool,
-}
-
-/// The output folder: the flag, else output/<design name>.
-pub fn output_dir(design: &Design, flag: Option<&Path>) -> Result<OutputDir, Error> {
-    let path = flag.map_or_else(|| Path::new("output").join(&design.name), Path::to_path_buf);
-    OutputDir::create(&path)
 }
 
 static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
@@ -292,7 +322,7 @@ fn run_sweep(args: &SweepArgs) -> Result<i32, Error> {
         Some(ObjectiveArg::Rms) => Objective::Rms,
         None => design.search.objective,
     };
-    let out = output_dir(&design, args.out.as_deref())?;
+    let out = args.output.create(&design)?;
     let bar = if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(catalog.parts.len() as u64);
         bar.set_style(
