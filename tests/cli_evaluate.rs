@@ -15,20 +15,6 @@ fn evaluate_json_has_the_documented_keys_and_the_paper_numbers() {
         ])
         .output()
         .unwrap();
-    let out = if out.status.code() == Some(2) {
-        // Before plots exist there is no --no-plots flag.
-        bin()
-            .args([
-                "evaluate",
-                repo_file("designs/cambera2018.toml").to_str().unwrap(),
-                "--format",
-                "json",
-            ])
-            .output()
-            .unwrap()
-    } else {
-        out
-    };
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -74,6 +60,7 @@ fn evaluate_table_names_units() {
         .args([
             "evaluate",
             repo_file("designs/cambera2018.toml").to_str().unwrap(),
+            "--no-plots",
         ])
         .output()
         .unwrap();
