@@ -361,6 +361,11 @@ fn run_sweep(args: &SweepArgs) -> Result<i32, Error> {
     let csv = report::ranked_csv(&file)?;
     out.write("ranked.json", json.as_bytes())?;
     out.write("ranked.csv", csv.as_bytes())?;
+    if !args.output.no_plots && !result.designs.is_empty() {
+        let fixed = design.resolve_fixed(Some(&catalog))?;
+        let plot = report::sweep_residual_plot(&design, &fixed, &result.designs)?;
+        plots::residual_torque(&plot)?.write(&out, plots::names::RESIDUAL_TORQUE)?;
+    }
     match args.format {
         Format::Table => print_stdout(&report::ranked_table(&file)),
         Format::Json => print_stdout(&json),

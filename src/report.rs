@@ -3,8 +3,10 @@
 
 use serde::Serialize;
 
-use crate::design::{Design, Objective};
+use crate::design::{Design, Objective, ResolvedCompensator};
 use crate::error::Error;
+use crate::evaluate::evaluate;
+use crate::plots::{ResidualPlot, Series, SeriesKind};
 use crate::search::{
     pruned_summary, IdealDesign, PayloadResidual, PruneCounts, RankedDesign, SweepResult,
 };
@@ -305,4 +307,43 @@ fn truncate(s: &str, n: usize) -> String {
     } else {
         s.chars().take(n - 1).chain(std::iter::once('…')).collect()
     }
+}
+
+/// How many ranked designs the sweep's residual plot shows.
+pub const PLOTTED_DESIGNS: usize = 5;
+
+/// The residual-torque plot of a sweep: uncompensated, the design file's compensator and the
+/// best ranked designs, per payload.
+pub fn sweep_residual_plot(
+    design: &Design,
+    fixed: &ResolvedCompensator,
+    designs: &[RankedDesign],
+) -> Result<ResidualPlot, Error> {
+    let mut plot = evaluate(design, fixed.spring)?.residual_plot();
+    plot.title = format!(
+        "{}: residual coupling torque of the best designs",
+        design.name
+    );
+    for (i, d) in designs.iter().take(PLOTTED_DESIGNS).enumerate() {
+        let eval = evaluate(design, d.mechanism.spring())?;
+        let label = format!(
+            "#{} {} {} ×{}/side",
+            i + 1,
+            d.vendor,
+            d.part_number,
+            d.mechanism.count.per_side
+        );
+        for (panel, p) in plot.panels.iter_mut().zip(&eval.payloads) {
+            panel.series.push(Series {
+                label: label.clone(),
+                kind: SeriesKind::Candidate(i + 1),
+                points: p
+                    .curve
+                    .iter()
+                    .map(|c| (c.theta_m_deg, c.compensated_nm))
+                    .collect(),
+            });
+        }
+    }
+    Ok(plot)
 }

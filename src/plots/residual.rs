@@ -3,7 +3,7 @@
 //! The uncompensated torque (tens of N·m) and the compensated residuals (about 1 N·m) do not fit
 //! one linear axis, so each payload gets two panels side by side: the full scale (every curve,
 //! to show how much the spring removes) and a zoom on the compensated curves only, where the
-//! designs are told apart. All zoom panels share one y range, so payloads compare at a glance.
+//! designs are told apart. Each zoom panel has its own y range: the tuned payload's residual is often ten times smaller than the others'.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -67,7 +67,8 @@ struct Layout<'a> {
     header: i32,
     theta: Axis,
     full: Axis,
-    zoom: Axis,
+    /// One zoomed axis per panel.
+    zoom: Vec<Axis>,
 }
 
 /// Grey for the bare arm, dashed black for the design file, a colour per rank: a design keeps its
@@ -93,8 +94,20 @@ impl<'a> Layout<'a> {
             .map_or(0.0..360.0, |(lo, hi)| widen(lo, hi, 0.0));
         let (lo, hi) = bounds(ys(|_| true)).unwrap_or((-1.0, 1.0));
         let full = widen(lo, hi, 0.06);
-        let (lo, hi) = bounds(ys(|k| k != SeriesKind::Uncompensated)).unwrap_or((-1.0, 1.0));
-        let zoom = widen(lo, hi, 0.08);
+        let zoom = plot
+            .panels
+            .iter()
+            .map(|p| {
+                let ys = p
+                    .series
+                    .iter()
+                    .filter(|s| s.kind != SeriesKind::Uncompensated)
+                    .flat_map(|s| s.points.iter().map(|q| q.1))
+                    .chain([0.0]);
+                let (lo, hi) = bounds(ys).unwrap_or((-1.0, 1.0));
+                Axis::linear(widen(lo, hi, 0.08), 8, "Γcoup (N·m)")
+            })
+            .collect();
 
         // One legend entry per distinct curve, in drawing-importance order.
         let mut seen: Vec<(SeriesKind, &str)> = all().map(|s| (s.kind, s.label.as_str())).collect();
@@ -113,16 +126,17 @@ impl<'a> Layout<'a> {
             legend,
             theta: Axis::angle(theta, 8, "θm (deg)"),
             full: Axis::linear(full, 7, "Γcoup (N·m)"),
-            zoom: Axis::linear(zoom, 8, "Γcoup (N·m)"),
+            zoom,
         }
     }
 
     fn draw_panel<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
-        panel: &ResidualPanel,
+        index: usize,
         zoomed: bool,
     ) -> DrawResult<DB> {
+        let panel = &self.plot.panels[index];
         let caption = if zoomed {
             format!("{}: with compensator (zoom)", panel.title)
         } else {
@@ -133,7 +147,11 @@ impl<'a> Layout<'a> {
             &Frame {
                 caption: &caption,
                 x: &self.theta,
-                y: if zoomed { &self.zoom } else { &self.full },
+                y: if zoomed {
+                    &self.zoom[index]
+                } else {
+                    &self.full
+                },
                 x_desc: true,
             },
         )?;
@@ -184,8 +202,8 @@ impl Figure for Layout<'_> {
         ))?;
         y += style::text_size("Hg", style::TITLE).1 + MARGIN;
         root.draw(&Text::new(
-            "Left: every curve at full scale. Right: the compensated curves only, on one zoomed \
-             scale shared by all payloads.",
+            "Left: every curve at full scale. Right: the compensated curves only, zoomed \
+             (each payload on its own scale).",
             (MARGIN, y),
             font(style::NOTE).color(&style::MUTED),
         ))?;
@@ -204,10 +222,10 @@ impl Figure for Layout<'_> {
             ));
         }
         let rows = body.split_evenly((self.plot.panels.len(), 1));
-        for (row, panel) in rows.iter().zip(&self.plot.panels) {
+        for (index, row) in rows.iter().enumerate().take(self.plot.panels.len()) {
             let (left, right) = row.split_horizontally((w as f64 * 0.4) as i32);
-            self.draw_panel(&left, panel, false)?;
-            self.draw_panel(&right, panel, true)?;
+            self.draw_panel(&left, index, false)?;
+            self.draw_panel(&right, index, true)?;
         }
         Ok(())
     }
