@@ -361,11 +361,20 @@ fn run_sweep(args: &SweepArgs) -> Result<i32, Error> {
     let csv = report::ranked_csv(&file)?;
     out.write("ranked.json", json.as_bytes())?;
     out.write("ranked.csv", csv.as_bytes())?;
+    let mut plot_files = Vec::new();
     if !args.output.no_plots && !result.designs.is_empty() {
         let fixed = design.resolve_fixed(Some(&catalog))?;
         let plot = report::sweep_residual_plot(&design, &fixed, &result.designs)?;
         plots::residual_torque(&plot)?.write(&out, plots::names::RESIDUAL_TORQUE)?;
+        plot_files.push((
+            "Residual coupling torque against motor angle",
+            "residual_torque.png",
+        ));
     }
+    out.write(
+        "report.md",
+        report::markdown(&design, &file, &plot_files).as_bytes(),
+    )?;
     match args.format {
         Format::Table => print_stdout(&report::ranked_table(&file)),
         Format::Json => print_stdout(&json),
@@ -379,6 +388,9 @@ fn run_sweep(args: &SweepArgs) -> Result<i32, Error> {
             out.file("ranked.json").display()
         )));
     }
-    eprintln!("wrote {} and ranked.csv", out.file("ranked.json").display());
+    eprintln!(
+        "wrote ranked.json, ranked.csv, report.md and plots in {}",
+        out.path.display()
+    );
     Ok(0)
 }

@@ -347,3 +347,111 @@ pub fn sweep_residual_plot(
     }
     Ok(plot)
 }
+
+/// `report.md`: the whole story of a sweep in one file next to its plots.
+pub fn markdown(design: &Design, f: &RankedFile, plot_files: &[(&str, &str)]) -> String {
+    let l = &design.link;
+    let m = &design.motor;
+    let b = &design.search;
+    let mut s = format!("# gravcomp sweep: {}\n\n", design.name);
+    if !design.description.is_empty() {
+        s += &format!("{}\n\n", design.description);
+    }
+    s += "## Inputs\n\n";
+    s += &format!(
+        "- Design file: `{}`; catalog: `{}`\n",
+        design.path.display(),
+        f.catalog
+    );
+    s += &format!(
+        "- Link: l = {} m, EI = {} N·m², lumped masses m_la1 = {} kg, m_la2 = {} kg, m_lg1 = {} kg, m_lg2 = {} kg (identified at l1 = {} m)\n",
+        l.length, l.flexural_rigidity, l.m_la1, l.m_la2, l.m_lg1, l.m_lg2, l.l1_ref
+    );
+    s += &format!(
+        "- Motor (at the gearbox output): J = {} kg·m², ν = {} N·m·s/rad, friction {} N·m, peak {} N·m, continuous {} N·m\n",
+        m.inertia, m.viscous_friction, m.static_friction, m.peak_torque, m.continuous_torque
+    );
+    let payloads: Vec<String> = design
+        .payloads
+        .iter()
+        .map(|p| {
+            format!(
+                "{} kg{} (weight {})",
+                p.mass,
+                if p.tuned { ", tuned" } else { "" },
+                p.weight
+            )
+        })
+        .collect();
+    s += &format!("- Payloads: {}\n", payloads.join("; "));
+    s += &format!(
+        "- Poses: θm from {}° to {}° by {}°; objective: {} |Γcoup|\n",
+        design.poses.from_deg,
+        design.poses.to_deg,
+        design.poses.step_deg,
+        match f.objective {
+            Objective::Max => "worst weighted",
+            Objective::Rms => "RMS of weighted",
+        }
+    );
+    s += &format!(
+        "- Search: l1 {}–{} m, l_s {}–{} m, {}–{} springs per side × {} sides, rod ≤ {} m above the motor axis (allowance {} m), slack margin {} m\n\n",
+        b.l1.0, b.l1.1, b.l_s.0, b.l_s.1, b.springs_per_side.0, b.springs_per_side.1, b.sides,
+        b.rod_height_limit, b.hardware_allowance, b.slack_margin
+    );
+    s += &format!(
+        "## Ranked designs\n\n{} candidates (parts × spring counts), {} feasible.\n\n",
+        f.candidates, f.feasible
+    );
+    s += "| rank | vendor | part | springs/side | K (N/m) | l1 (m) | l_s (m) | e (mm) | worst \\|Γcoup\\| (N·m) | at θm (deg) | reduction at 180° (%) | extension used (%) | load used (%) | rod (m) | extension at 180° (mm) |\n";
+    s += "|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for d in &f.designs {
+        s += &format!(
+            "| {} | {} | {} | {} | {:.1} | {:.3} | {:.3} | {:.1} | {:.4} | {:.0} | {:.2} | {:.1} | {:.1} | {:.3} | {:.1} |\n",
+            d.rank,
+            d.vendor,
+            d.part_number,
+            d.springs_per_side,
+            d.stiffness_total_n_per_m,
+            d.l1_m,
+            d.l_s_m,
+            d.pre_extension_m * 1e3,
+            d.worst_residual_nm,
+            d.worst_theta_m_deg,
+            d.reduction_at_180deg_percent,
+            d.extension_used_percent,
+            d.load_used_percent,
+            d.rod_height_m,
+            d.extension_at_180deg_m * 1e3,
+        );
+    }
+    if let Some(i) = &f.ideal_reference {
+        s += &format!(
+            "\nReference (outside the ranking), the ideal continuous spring — total stiffness free, no initial tension: K = {:.1} N/m, l1 = {:.3} m, l_s = {:.3} m, e = {:.1} mm, worst |Γcoup| {:.4} N·m at {:.0}°, reduction at 180° {:.2} %.\n",
+            i.stiffness_total_n_per_m,
+            i.l1_m,
+            i.l_s_m,
+            i.pre_extension_m * 1e3,
+            i.worst_residual_nm,
+            i.worst_theta_m_deg,
+            i.reduction_at_180deg_percent
+        );
+    }
+    if let Some(d) = f.designs.first() {
+        s += "\nWorst residual of every payload for the best design (payloads with weight 0 are evaluated, not optimised):\n\n";
+        for p in &d.residual_by_payload {
+            s += &format!(
+                "- {} kg: {:.4} N·m at θm = {:.0}°\n",
+                p.mass_kg, p.worst_residual_nm, p.worst_theta_m_deg
+            );
+        }
+    }
+    s += &format!("\n## Pruning\n\n{}\n", pruned_summary(&f.pruned));
+    if !plot_files.is_empty() {
+        s += "\n## Plots\n\n";
+        for (title, file) in plot_files {
+            s += &format!("### {title}\n\n![{title}]({file})\n\n");
+        }
+    }
+    s
+}
