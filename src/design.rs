@@ -417,7 +417,7 @@ fn validate(src: &TomlSource, raw: RawDesign) -> Result<Design, InputError> {
     };
     let catalog = raw.catalog.as_ref().map(|p| {
         let dir = src.path.parent().unwrap_or(Path::new("."));
-        dir.join(p.get_ref())
+        lexically_normal(&dir.join(p.get_ref()))
     });
 
     let l = &raw.link;
@@ -863,4 +863,25 @@ fn validate_simulation(
         s.output_step = c.in_range("simulation.output_step_s", v, 1e-5, 10.0)?;
     }
     Ok(s)
+}
+
+/// `a/b/../c` → `a/c` without touching the file system (for paths shown to people).
+fn lexically_normal(p: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            Component::ParentDir
+                if matches!(out.components().next_back(), Some(Component::Normal(_))) =>
+            {
+                out.pop();
+            }
+            Component::CurDir => {}
+            other => out.push(other),
+        }
+    }
+    if out.as_os_str().is_empty() {
+        out.push(".");
+    }
+    out
 }

@@ -78,6 +78,7 @@ pub struct Usage {
     pub extension_max_m: f64,
     /// Largest force in one spring (N).
     pub force_max_n: f64,
+    /// Largest extension as a share of the usable extension (MODEL.md, catalog rule).
     pub extension_used_percent: f64,
     pub load_used_percent: f64,
     /// Rod height needed: l_s + L0 + largest extension + hardware allowance (m).
@@ -151,7 +152,7 @@ impl Mechanism {
             extension_min_m: self.extension(rope_min),
             extension_max_m: x_max,
             force_max_n: f_max,
-            extension_used_percent: 100.0 * x_max / self.rating.max_extension,
+            extension_used_percent: 100.0 * x_max / self.rating.usable_extension(),
             load_used_percent: 100.0 * f_max / self.rating.max_load,
             rod_height_m: self.l_s + self.rating.free_length + x_max + rod.hardware_allowance,
         }
