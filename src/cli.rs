@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::catalog::{self, Catalog};
 use crate::design::{Design, ResolvedCompensator};
+use crate::dynamics::commands;
 use crate::error::{Error, InputError};
 use crate::evaluate;
 
@@ -49,6 +50,52 @@ pub enum Command {
     /// Spring catalogs.
     #[command(subcommand, after_help = EXIT_CODES)]
     Catalog(CatalogCommand),
+    /// Simulate one move of the design file (flexible link, θm prescribed): the time series as
+    /// CSV in the output folder, and the dynamic check (motor torque, spring, tip vibration).
+    #[command(after_help = EXIT_CODES)]
+    Simulate {
+        /// Design file (TOML).
+        design: PathBuf,
+        /// Tip payload (kg); default: the tuned payload.
+        #[arg(long, value_name = "KG")]
+        payload: Option<f64>,
+        /// Index of the design file's [[move]] (from 0).
+        #[arg(long = "move", value_name = "N", default_value_t = 0)]
+        move_index: usize,
+        /// Output folder; default output/<design name>.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        #[arg(long, value_enum, default_value_t = Format::Table)]
+        format: Format,
+        /// Spring catalog; default: the design file's `catalog`.
+        #[arg(long, value_name = "FILE")]
+        catalog: Option<PathBuf>,
+        /// Simulate the design of this rank in a sweep's ranked.json instead of the design
+        /// file's compensator.
+        #[arg(long, value_name = "K")]
+        rank: Option<usize>,
+        /// The sweep's ranked.json; default <output folder>/ranked.json.
+        #[arg(long, value_name = "FILE", requires = "rank")]
+        ranked: Option<PathBuf>,
+    },
+    /// Drive the simulation with a measured θm(t) and compare the measured tip position,
+    /// coupling and attachment torques with the model (fit as in the paper, and largest error).
+    #[command(after_help = EXIT_CODES)]
+    Validate {
+        /// Design file (TOML).
+        design: PathBuf,
+        /// Measured run: CSV with t_s, theta_m_deg and any of theta_t_deg, tip_x_m, tip_y_m,
+        /// gamma_coup_nm, gamma_a_nm.
+        measured: PathBuf,
+        /// Tip payload (kg); default: the tuned payload.
+        #[arg(long, value_name = "KG")]
+        payload: Option<f64>,
+        #[arg(long, value_enum, default_value_t = Format::Table)]
+        format: Format,
+        /// Spring catalog; default: the design file's `catalog`.
+        #[arg(long, value_name = "FILE")]
+        catalog: Option<PathBuf>,
+    },
 }
 
 #[derive(Subcommand, Debug)]
@@ -87,6 +134,38 @@ fn run(cli: Cli) -> Result<i32, Error> {
     match cli.command {
         Command::Evaluate { design, format } => run_evaluate(&design, format),
         Command::Catalog(CatalogCommand::Check { file }) => run_catalog_check(&file),
+        Command::Simulate {
+            design,
+            payload,
+            move_index,
+            out,
+            format,
+            catalog,
+            rank,
+            ranked,
+        } => commands::run_simulate(&commands::SimulateArgs {
+            design,
+            payload,
+            move_index,
+            out,
+            format,
+            catalog,
+            rank,
+            ranked,
+        }),
+        Command::Validate {
+            design,
+            measured,
+            payload,
+            format,
+            catalog,
+        } => commands::run_validate(&commands::ValidateArgs {
+            design,
+            measured,
+            payload,
+            format,
+            catalog,
+        }),
     }
 }
 

@@ -10,6 +10,8 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::catalog::Catalog;
+use crate::dynamics::simulate::MAX_OUTPUT_ROWS;
+use crate::dynamics::trajectory::{MoveTrajectory, SnapBounds, SnapLimited, MAX_DURATION_S};
 use crate::error::{Error, InputError};
 use crate::mechanism::{Mechanism, RodLimits, SpringCount};
 use crate::model::{Link, PoseGrid, Spring};
@@ -484,6 +486,28 @@ fn validate(src: &TomlSource, raw: RawDesign) -> Result<Design, InputError> {
         .map(|(i, mv)| validate_move(src, &c, mv, i, &poses))
         .collect::<Result<Vec<_>, _>>()?;
     let simulation = validate_simulation(&c, raw.simulation.as_ref())?;
+    for (i, mv) in moves.iter().enumerate() {
+        let t = MoveTrajectory::new(mv)
+            .map_err(|e| src.error(&format!("move[{i}]"), e.to_string()))?
+            .total_duration();
+        if t / simulation.output_step + 2.0 > MAX_OUTPUT_ROWS as f64 {
+            let key = "simulation.output_step_s";
+            let msg = format!(
+                "move[{i}] lasts {t} s: {:.0} output rows, over the limit of {MAX_OUTPUT_ROWS}",
+                t / simulation.output_step
+            );
+            return Err(
+                match raw
+                    .simulation
+                    .as_ref()
+                    .and_then(|r| r.output_step_s.as_ref())
+                {
+                    Some(v) => src.error_at(key, v, msg),
+                    None => src.error(key, msg),
+                },
+            );
+        }
+    }
 
     Ok(Design {
         name,
@@ -766,7 +790,7 @@ fn validate_move(
         }
     }
     let hold = match &r.hold_s {
-        Some(h) => c.non_negative(&key("hold_s"), h)?,
+        Some(h) => c.in_range(&key("hold_s"), h, 0.0, MAX_DURATION_S)?,
         None => 0.0,
     };
     let name = r.profile.as_ref().map_or("poly7", |p| p.get_ref().as_str());
@@ -789,7 +813,17 @@ fn validate_move(
                 ));
             }
             let duration = match &r.duration_s {
-                Some(d) => c.positive(&key("duration_s"), d)?,
+                Some(d) => {
+                    let t = c.positive(&key("duration_s"), d)?;
+                    if t > MAX_DURATION_S {
+                        return Err(src.error_at(
+                            &key("duration_s"),
+                            d,
+                            format!("{t} s is over the {MAX_DURATION_S} s limit"),
+                        ));
+                    }
+                    t
+                }
                 None => {
                     return Err(src.error(
                         &key("duration_s"),
@@ -822,6 +856,17 @@ fn validate_move(
                         ))
                     }
                 };
+            }
+            let bounds = SnapBounds {
+                velocity: b[0],
+                acceleration: b[1],
+                jerk: b[2],
+                snap: b[3],
+            };
+            // Positive bounds always give a profile; refuse those giving an absurd one.
+            if let Err(e) = SnapLimited::new((to - from).to_radians(), bounds) {
+                let v = r.profile.as_ref().expect("snap_limited is named");
+                return Err(src.error_at(&key("profile"), v, e.to_string()));
             }
             Profile::SnapLimited {
                 velocity: b[0],

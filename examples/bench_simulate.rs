@@ -1,0 +1,56 @@
+//! Times the paper's move (180° → 135° poly7 in 2 s, then a 3 s hold) for the 2.13 kg payload,
+//! with the design file's tolerances and output grid. Target: ≤ 2.5 ms per simulation.
+//!
+//!     cargo run --release --example bench_simulate [-- REPEATS]
+
+use std::path::Path;
+use std::time::Instant;
+
+use gravcomp::design::Design;
+use gravcomp::dynamics::{run_move, simulate, Compensator, Method, MoveTrajectory, SimOptions};
+use gravcomp::model::Arm;
+
+fn main() {
+    let repeats: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(200);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("designs/cambera2018.toml");
+    let design = Design::load(&path).expect("the shipped design loads");
+    let fixed = design.resolve_fixed(None).expect("an ideal spring");
+    let comp = Compensator::from(&fixed);
+    let payload = *design.tuned_payload();
+    let mv = design.moves[0];
+    let traj = MoveTrajectory::new(&mv).unwrap();
+    let arm = Arm::new(&design.link, design.gravity, payload.mass, comp.spring());
+
+    for method in [Method::Dop853, Method::Dopri5] {
+        let opts = SimOptions {
+            method,
+            ..SimOptions::new(design.simulation)
+        };
+        let series = simulate(&arm, &traj, &opts).unwrap();
+        let start = Instant::now();
+        for _ in 0..repeats {
+            std::hint::black_box(simulate(&arm, &traj, &opts).unwrap());
+        }
+        let ms = start.elapsed().as_secs_f64() * 1e3 / repeats as f64;
+        let st = series.stats;
+        println!(
+            "{method:?}: {ms:.3} ms per simulation ({} samples), {} steps accepted, {} rejected, {} RHS evaluations",
+            series.samples.len(),
+            st.steps_accepted,
+            st.steps_rejected,
+            st.rhs_evaluations
+        );
+    }
+    // The whole dynamic check as the sweep calls it (simulation + torques + checks).
+    let start = Instant::now();
+    for _ in 0..repeats {
+        std::hint::black_box(run_move(&design, &comp, &payload, &mv).unwrap());
+    }
+    let ms = start.elapsed().as_secs_f64() * 1e3 / repeats as f64;
+    let run = run_move(&design, &comp, &payload, &mv).unwrap();
+    println!("dynamic check (default method): {ms:.3} ms per call");
+    println!("{}", serde_json::to_string_pretty(&run.check).unwrap());
+}
