@@ -143,6 +143,7 @@ fn snap_samples(p: &SnapLimited) -> Vec<f64> {
 #[test]
 fn snap_limited_profile_respects_its_bounds() {
     let mut rng = Rng(21);
+    let mut saturated = [0usize; 3]; // velocity, acceleration, jerk stages seen
     for _ in 0..300 {
         let b = SnapBounds {
             velocity: 10f64.powf(rng.uniform(-1.5, 1.0)),
@@ -179,11 +180,35 @@ fn snap_limited_profile_respects_its_bounds() {
             assert!((j - prev).abs() <= b.snap * dt * tol + 1e-12 * b.jerk);
             prev = j;
         }
-        // Each stage takes the largest time its bounds allow: some bound or the distance
-        // is active, i.e. the move cannot be shorter than its slowest bound implies.
+        // A stage that lasts saturates its bound (t_j > 0: jerk at ĵ; t_a > 0: acceleration
+        // at â; t_v > 0: velocity at v̂), and the move cannot beat its slowest bound.
+        let peak = |k: usize| {
+            snap_samples(&p)
+                .into_iter()
+                .map(|t| p.eval(t)[k].abs())
+                .fold(0.0, f64::max)
+        };
+        for (time, k, bound) in [
+            (p.t_j, 3, b.jerk),
+            (p.t_a, 2, b.acceleration),
+            (p.t_v, 1, b.velocity),
+        ] {
+            if time > 1e-9 * p.duration() {
+                saturated[k - 1] += 1;
+                assert!(
+                    (peak(k) / bound - 1.0).abs() < 1e-9,
+                    "stage {k}: {} vs {bound}",
+                    peak(k)
+                );
+            }
+        }
         let lower = (q / b.velocity).max(2.0 * (q / b.acceleration).sqrt());
         assert!(p.duration() >= lower * (1.0 - 1e-9));
     }
+    assert!(
+        saturated.iter().all(|&n| n >= 10),
+        "regimes exercised: {saturated:?}"
+    );
 }
 
 /// The closed forms of the two extreme cases (Lambrechts et al. 2005): a long move reaches

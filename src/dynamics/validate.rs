@@ -25,13 +25,15 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::simulate::{simulate_at, SimOptions};
-use super::trajectory::{MotorPath, MotorSample};
+use super::simulate::{simulate_at, SimOptions, MAX_OUTPUT_ROWS};
+use super::trajectory::{MotorPath, MotorSample, MAX_DURATION_S};
 use crate::design::{Design, Payload};
 use crate::error::{Error, InputError, Location};
 use crate::model::{Arm, Spring};
 use crate::tomlfile::MAX_INPUT_BYTES;
 
+/// Measured motor angles beyond this (deg) are refused as a unit or column mix-up.
+pub const MAX_ANGLE_DEG: f64 = 3600.0;
 /// Fewer samples than this cannot define a trajectory and a fit.
 pub const MIN_ROWS: usize = 4;
 /// Half-width of the local fits for θ̇m, θ̈m (s).
@@ -262,6 +264,14 @@ impl Measured {
                         format!("must be a finite number (got {v})"),
                     ));
                 }
+                if i == required[1] && x.abs() > MAX_ANGLE_DEG {
+                    return Err(csv_error(
+                        path,
+                        name,
+                        Some((line_no, line, *c, *w)),
+                        format!("{x}° is not a plausible motor angle (|θm| ≤ {MAX_ANGLE_DEG}°)"),
+                    ));
+                }
                 if i == required[0] {
                     if let Some(p) = previous_t {
                         if x <= p {
@@ -287,7 +297,27 @@ impl Measured {
                 format!("{rows} data rows: at least {MIN_ROWS} are needed"),
             ));
         }
+        if rows > MAX_OUTPUT_ROWS {
+            return Err(csv_error(
+                path,
+                "",
+                None,
+                format!("{rows} data rows, over the limit of {MAX_OUTPUT_ROWS}"),
+            ));
+        }
         let t = std::mem::take(&mut columns[required[0]]);
+        let span = t[rows - 1] - t[0];
+        if span > 2.0 * MAX_DURATION_S {
+            return Err(csv_error(
+                path,
+                "t_s",
+                None,
+                format!(
+                    "the run lasts {span} s, over the {} s limit",
+                    2.0 * MAX_DURATION_S
+                ),
+            ));
+        }
         let theta_m = columns[required[1]]
             .iter()
             .map(|d| d.to_radians())
