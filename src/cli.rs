@@ -6,17 +6,23 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::catalog::{self, Catalog};
+use crate::design::Objective;
 use crate::design::{Design, ResolvedCompensator};
 use crate::dynamics::commands;
 use crate::error::{Error, InputError};
 use crate::evaluate;
+use crate::output::OutputDir;
+use crate::plots;
+use crate::report::{self, RankedFile};
+use crate::search::{self, SweepSettings};
 
 const EXIT_CODES: &str = "\
 Exit codes:
   0  success
   1  no feasible design (the search ran; see the pruning summary)
   2  bad input (design file, catalog, measured CSV, flags or output path)
-  3  internal error";
+  3  internal error
+  130  interrupted (Ctrl-C); earlier results are left intact";
 
 #[derive(Parser, Debug)]
 #[command(
@@ -37,6 +43,12 @@ pub enum Format {
     Csv,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ObjectiveArg {
+    Max,
+    Rms,
+}
+
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Static coupling torque of the design file's compensator, per payload.
@@ -46,6 +58,31 @@ pub enum Command {
         design: PathBuf,
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Search the catalog for the springs and geometry that cancel gravity best; rank them.
+    #[command(after_help = EXIT_CODES)]
+    Sweep {
+        /// Design file (TOML).
+        design: PathBuf,
+        /// Spring catalog (default: the design file's `catalog`).
+        #[arg(long)]
+        catalog: Option<PathBuf>,
+        /// How many designs to keep (default: the design file's `search.top`).
+        #[arg(long)]
+        top: Option<usize>,
+        #[command(flatten)]
+        output: OutputArgs,
+        /// What goes to stdout; ranked.json and ranked.csv are always written.
+        #[arg(long, value_enum, default_value_t = Format::Table)]
+        format: Format,
+        /// Objective over poses × payloads (default: the design file's `search.objective`).
+        #[arg(long, value_enum)]
+        objective: Option<ObjectiveArg>,
+        /// Leave out invalid catalog records instead of stopping.
+        #[arg(long)]
+        skip_invalid: bool,
     },
     /// Spring catalogs.
     #[command(subcommand, after_help = EXIT_CODES)]
@@ -62,19 +99,19 @@ pub enum Command {
         /// Index of the design file's [[move]] (from 0).
         #[arg(long = "move", value_name = "N", default_value_t = 0)]
         move_index: usize,
-        /// Output folder; default output/<design name>.
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
+        #[command(flatten)]
+        output: OutputArgs,
+        /// What goes to stdout (the time series always goes to a CSV file).
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
-        /// Spring catalog; default: the design file's `catalog`.
+        /// Spring catalog (default: the ranked.json's with --rank, else the design file's).
         #[arg(long, value_name = "FILE")]
         catalog: Option<PathBuf>,
         /// Simulate the design of this rank in a sweep's ranked.json instead of the design
         /// file's compensator.
         #[arg(long, value_name = "K")]
         rank: Option<usize>,
-        /// The sweep's ranked.json; default <output folder>/ranked.json.
+        /// The sweep's ranked.json [default: ranked.json in the output folder].
         #[arg(long, value_name = "FILE", requires = "rank")]
         ranked: Option<PathBuf>,
     },
@@ -107,6 +144,29 @@ pub enum CatalogCommand {
     },
 }
 
+/// Where a command writes its files.
+#[derive(clap::Args, Debug, Clone)]
+pub struct OutputArgs {
+    /// Output folder (default: `output/<design name>/` under the current folder).
+    #[arg(
+        long,
+        value_name = "DIR",
+        help = "Output folder [default: output/<design name>/ under the current folder]"
+    )]
+    pub out: Option<PathBuf>,
+    /// Do not draw the plots.
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
+impl OutputArgs {
+    /// Create and check the output folder (before any work, so a bad path fails fast).
+    pub fn create(&self, design: &Design) -> Result<OutputDir, Error> {
+        let default = || Path::new("output").join(&design.name);
+        OutputDir::create(&self.out.clone().unwrap_or_else(default))
+    }
+}
+
 /// Parse the arguments and run; returns the process exit code.
 pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32 {
     let cli = match Cli::try_parse_from(args) {
@@ -132,13 +192,17 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
 
 fn run(cli: Cli) -> Result<i32, Error> {
     match cli.command {
-        Command::Evaluate { design, format } => run_evaluate(&design, format),
+        Command::Evaluate {
+            design,
+            format,
+            output,
+        } => run_evaluate(&design, format, &output),
         Command::Catalog(CatalogCommand::Check { file }) => run_catalog_check(&file),
         Command::Simulate {
             design,
             payload,
             move_index,
-            out,
+            output,
             format,
             catalog,
             rank,
@@ -147,7 +211,7 @@ fn run(cli: Cli) -> Result<i32, Error> {
             design,
             payload,
             move_index,
-            out,
+            output,
             format,
             catalog,
             rank,
@@ -165,6 +229,23 @@ fn run(cli: Cli) -> Result<i32, Error> {
             payload,
             format,
             catalog,
+        }),
+        Command::Sweep {
+            design,
+            catalog,
+            top,
+            output,
+            format,
+            objective,
+            skip_invalid,
+        } => run_sweep(&SweepArgs {
+            design,
+            catalog,
+            top,
+            output,
+            format,
+            objective,
+            skip_invalid,
         }),
     }
 }
@@ -214,18 +295,25 @@ fn run_catalog_check(path: &Path) -> Result<i32, Error> {
     })
 }
 
-fn run_evaluate(path: &Path, format: Format) -> Result<i32, Error> {
+fn run_evaluate(path: &Path, format: Format, output: &OutputArgs) -> Result<i32, Error> {
+    if format == Format::Csv {
+        return Err(InputError::flag("--format", "evaluate writes table or json, not csv").into());
+    }
     let design = Design::load(path)?;
-    let fixed = fixed_compensator(&design, None)?;
-    let eval = evaluate::evaluate(&design, fixed.spring)?;
+    let spring = fixed_compensator(&design, None)?.spring;
+    // The only files evaluate writes are plots: with --no-plots no folder is made.
+    let out = (!output.no_plots)
+        .then(|| output.create(&design))
+        .transpose()?;
+    let eval = evaluate::evaluate(&design, spring)?;
+    if let Some(dir) = &out {
+        let [png, svg] = plots::residual_torque(&eval.residual_plot())?
+            .write(dir, plots::names::RESIDUAL_TORQUE)?;
+        eprintln!("wrote {} and {}", png.display(), svg.display());
+    }
     match format {
-        Format::Table => print_stdout(&evaluate::render_table(&eval)),
         Format::Json => print_stdout(&(to_json(&eval)? + "\n")),
-        Format::Csv => {
-            return Err(
-                InputError::flag("--format", "evaluate writes table or json, not csv").into(),
-            )
-        }
+        Format::Table | Format::Csv => print_stdout(&evaluate::render_table(&eval)), // csv refused above
     }
     Ok(0)
 }
@@ -261,4 +349,127 @@ pub fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Error> {
     }
     check(&v, "output")?;
     serde_json::to_string_pretty(value).map_err(|e| Error::Internal(e.to_string()))
+}
+
+struct SweepArgs {
+    design: PathBuf,
+    catalog: Option<PathBuf>,
+    top: Option<usize>,
+    output: OutputArgs,
+    format: Format,
+    objective: Option<ObjectiveArg>,
+    skip_invalid: bool,
+}
+
+static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Has the user pressed Ctrl-C? (The handler is installed by the long-running commands.)
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+fn catch_ctrl_c() {
+    // A second handler cannot be installed (tests call run twice): the first one serves.
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed));
+}
+
+fn run_sweep(args: &SweepArgs) -> Result<i32, Error> {
+    use std::io::IsTerminal;
+    catch_ctrl_c();
+    let design = Design::load(&args.design)?;
+    let catalog_file = catalog_path(&design, args.catalog.as_deref()).ok_or_else(|| {
+        InputError::new(
+            &design.path,
+            "catalog",
+            "no catalog: set `catalog` in the design file or pass --catalog",
+        )
+    })?;
+    let catalog = Catalog::load(&catalog_file, args.skip_invalid)?;
+    for p in &catalog.problems {
+        eprintln!(
+            "warning: skipped {}",
+            p.to_string().lines().next().unwrap_or("")
+        );
+    }
+    let top = match args.top {
+        Some(0) => return Err(InputError::flag("--top", "must be ≥ 1").into()),
+        Some(n) => n,
+        None => design.search.top,
+    };
+    let objective = match args.objective {
+        Some(ObjectiveArg::Max) => Objective::Max,
+        Some(ObjectiveArg::Rms) => Objective::Rms,
+        None => design.search.objective,
+    };
+    let out = args.output.create(&design)?;
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(catalog.parts.len() as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{prefix} [{bar:40}] {pos}/{len} parts ({eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        bar.set_prefix("sweep");
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let result = search::sweep(
+        &design,
+        &catalog,
+        SweepSettings { top, objective },
+        &|| bar.inc(1),
+        &interrupted,
+    );
+    bar.finish_and_clear();
+    if interrupted() {
+        return Err(Error::Interrupted(format!(
+            "sweep stopped by the user; nothing was written, earlier results in {} are intact",
+            out.path.display()
+        )));
+    }
+    let file = RankedFile::new(
+        &design,
+        &catalog_file.display().to_string(),
+        objective,
+        &result,
+    );
+    let json = to_json(&file)? + "\n";
+    let csv = report::ranked_csv(&file)?;
+    out.write("ranked.json", json.as_bytes())?;
+    out.write("ranked.csv", csv.as_bytes())?;
+    let mut plot_files = Vec::new();
+    if !args.output.no_plots && !result.designs.is_empty() {
+        let fixed = design.resolve_fixed(Some(&catalog))?;
+        let plot = report::sweep_residual_plot(&design, &fixed, &result.designs)?;
+        plots::residual_torque(&plot)?.write(&out, plots::names::RESIDUAL_TORQUE)?;
+        plot_files.push((
+            "Residual coupling torque against motor angle",
+            "residual_torque.png",
+        ));
+    }
+    out.write(
+        "report.md",
+        report::markdown(&design, &file, &plot_files).as_bytes(),
+    )?;
+    match args.format {
+        Format::Table => print_stdout(&report::ranked_table(&file)),
+        Format::Json => print_stdout(&json),
+        Format::Csv => print_stdout(&csv),
+    }
+    if result.designs.is_empty() {
+        return Err(Error::NoFeasible(format!(
+            "no feasible design among {} candidates ({}); see {}",
+            result.candidates,
+            search::pruned_summary(&result.pruned),
+            out.file("ranked.json").display()
+        )));
+    }
+    eprintln!(
+        "wrote ranked.json, ranked.csv, report.md and plots in {}",
+        out.path.display()
+    );
+    Ok(0)
 }

@@ -12,6 +12,8 @@ pub mod exit {
     pub const NO_FEASIBLE: i32 = 1;
     pub const BAD_INPUT: i32 = 2;
     pub const INTERNAL: i32 = 3;
+    /// Ctrl-C, as shells report SIGINT.
+    pub const INTERRUPTED: i32 = 130;
 }
 
 /// Where in a text file something is.
@@ -30,8 +32,19 @@ impl Location {
     pub fn from_span(src: &str, span: std::ops::Range<usize>) -> Location {
         let start = span.start.min(src.len());
         let line_start = src[..start].rfind('\n').map_or(0, |i| i + 1);
-        let line_end = src[start..].find('\n').map_or(src.len(), |i| start + i);
         let line = src[..start].matches('\n').count() + 1;
+        Location::in_line(src, line_start, line, span)
+    }
+
+    /// The location of `span` given where its line starts and its number.
+    pub fn in_line(
+        src: &str,
+        line_start: usize,
+        line: usize,
+        span: std::ops::Range<usize>,
+    ) -> Location {
+        let start = span.start.min(src.len());
+        let line_end = src[start..].find('\n').map_or(src.len(), |i| start + i);
         let column = src[line_start..start].chars().count() + 1;
         let end = span.end.clamp(start, line_end);
         Location {
@@ -123,7 +136,7 @@ impl Error {
         match self {
             Error::Input(_) => exit::BAD_INPUT,
             Error::NoFeasible(_) => exit::NO_FEASIBLE,
-            Error::Interrupted(_) => exit::INTERNAL,
+            Error::Interrupted(_) => exit::INTERRUPTED,
             Error::Internal(_) => exit::INTERNAL,
         }
     }

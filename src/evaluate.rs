@@ -6,8 +6,9 @@ use std::f64::consts::PI;
 use serde::Serialize;
 
 use crate::design::Design;
-use crate::error::Error;
+use crate::error::{Error, InputError};
 use crate::model::{Arm, LoopState, Spring};
+use crate::plots::{ResidualPanel, ResidualPlot, Series, SeriesKind};
 
 #[derive(Debug, Clone, Serialize)]
 pub struct CompensatorRow {
@@ -85,6 +86,53 @@ pub struct Evaluation {
     pub payloads: Vec<PayloadEvaluation>,
 }
 
+impl Evaluation {
+    /// The residual-torque plot: per payload, the uncompensated curve and the design file's
+    /// compensator. A sweep adds its candidates to the same panels, in payload order.
+    pub fn residual_plot(&self) -> ResidualPlot {
+        let c = &self.compensator;
+        let fixed = format!(
+            "Design file compensator: K = {:.1} N/m, l1 = {:.3} m, l_s = {:.3} m",
+            c.stiffness_total_n_per_m, c.l1_m, c.l_s_m
+        );
+        let panels = self
+            .payloads
+            .iter()
+            .map(|p| {
+                let curve = |f: fn(&CurvePoint) -> f64| {
+                    p.curve.iter().map(|q| (q.theta_m_deg, f(q))).collect()
+                };
+                ResidualPanel {
+                    title: format!(
+                        "Payload {:.2} kg{}",
+                        p.mass_kg,
+                        if p.tuned { " (tuned)" } else { "" }
+                    ),
+                    series: vec![
+                        Series {
+                            label: "No compensator".into(),
+                            kind: SeriesKind::Uncompensated,
+                            points: curve(|q| q.uncompensated_nm),
+                        },
+                        Series {
+                            label: fixed.clone(),
+                            kind: SeriesKind::Fixed,
+                            points: curve(|q| q.compensated_nm),
+                        },
+                    ],
+                }
+            })
+            .collect();
+        ResidualPlot {
+            title: format!(
+                "{}: static coupling torque against motor angle",
+                self.design
+            ),
+            panels,
+        }
+    }
+}
+
 /// The static curve of one arm over the design's pose grid.
 pub fn static_curve(arm: &Arm, design: &Design) -> Result<Vec<LoopState>, Error> {
     let grid = design.poses.grid();
@@ -127,16 +175,47 @@ pub fn evaluate(design: &Design, spring: Spring) -> Result<Evaluation, Error> {
                 coupling_torque_nm: worst.gamma_coup,
                 uncompensated_abs_nm: none.iter().map(|s| s.gamma_coup.abs()).fold(0.0, f64::max),
             },
-            first_frequency_hz: arm.natural_frequency(&with).unwrap_or(f64::NAN),
+            first_frequency_hz: arm.natural_frequency(&with).ok_or_else(|| {
+                InputError::new(
+                    &design.path,
+                    "link.flexural_rigidity_n_m2",
+                    format!("the link cannot hold {} kg at θm = 180°: its static equilibrium is unstable", p.mass),
+                )
+            })?,
             curve,
         });
     }
-    Ok(Evaluation {
+    let eval = Evaluation {
         design: design.name.clone(),
         compensator: CompensatorRow::from(&spring),
         outside_identified_model: design.outside_identified_model(spring.l1),
         payloads,
-    })
+    };
+    let finite = eval.payloads.iter().all(|p| {
+        let a = &p.at_180deg;
+        [
+            a.uncompensated_nm,
+            a.compensated_nm,
+            a.reduction_percent,
+            a.removed_nm,
+            p.worst.coupling_torque_nm,
+        ]
+        .iter()
+        .chain(
+            p.curve
+                .iter()
+                .flat_map(|c| [c.uncompensated_nm, c.compensated_nm].into_iter())
+                .collect::<Vec<_>>()
+                .iter(),
+        )
+        .all(|x| x.is_finite())
+    });
+    if !finite {
+        return Err(Error::Internal(
+            "the statics produced a non-finite torque".into(),
+        ));
+    }
+    Ok(eval)
 }
 
 /// The table for people.

@@ -2,10 +2,12 @@
 //! check each design with the flexible lumped-mass model before anyone buys a spring.
 //!
 //! The modules are layered, each depending only on those listed before it:
-//! [`error`] → [`model`] (the physics of MODEL.md) → [`tomlfile`], [`design`] (the input
-//! files) → [`evaluate`] (statics reports), [`dynamics`] (simulation and the dynamic check)
-//! → [`output`] → [`cli`] (a thin command line; `dynamics::commands` holds its `simulate`
-//! and `validate` handlers).
+//! [`error`] → [`output`] (atomic files) → [`plots`] (drawing over plain data) → [`model`] (the
+//! physics of MODEL.md) → [`mechanism`] (real springs) → [`tomlfile`], [`catalog`], [`design`]
+//! (the input files) → [`evaluate`] (statics reports), [`dynamics`] (trajectories, simulation,
+//! the dynamic check, validation) → [`search`] (the sweep) → [`report`] (tables, JSON, CSV) →
+//! [`cli`] (a thin command line; `dynamics::commands` holds its `simulate` and `validate`
+//! handlers).
 
 pub mod catalog;
 pub mod cli;
@@ -16,4 +18,7 @@ pub mod evaluate;
 pub mod mechanism;
 pub mod model;
 pub mod output;
+pub mod plots;
+pub mod report;
+pub mod search;
 pub mod tomlfile;

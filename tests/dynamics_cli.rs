@@ -95,7 +95,7 @@ fn simulate_writes_the_series_and_a_summary() {
     assert_eq!(json["violations"].as_array().unwrap().len(), 0);
     assert_eq!(json["payload_kg"], 2.13);
 
-    let csv = out.join("simulate_2.13kg_move0.csv");
+    let csv = out.join("simulation_2.13kg_move0.csv");
     assert_eq!(json["csv"], s(&csv));
     let (header, rows) = read_csv(&csv);
     assert_eq!(header.join(","), COLUMNS);
@@ -143,19 +143,42 @@ fn simulate_writes_the_series_and_a_summary() {
         "1.83",
     ]);
     assert_eq!(table.code, 0);
-    assert!(table.stdout.contains("simulate_1.83kg_move0.csv"));
+    assert!(table.stdout.contains("simulation_1.83kg_move0.csv"));
     assert!(table.stdout.contains("passes every limit"));
-    // No temporary file is left behind.
-    let names: Vec<_> = std::fs::read_dir(&out)
+    // The plots beside it, and no temporary file left behind.
+    let mut names: Vec<_> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
-    assert!(
-        names
-            .iter()
-            .all(|n| n.ends_with(".csv") && !n.starts_with('.')),
-        "{names:?}"
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "simulation_1.83kg_move0.csv",
+            "simulation_1.83kg_move0.png",
+            "simulation_1.83kg_move0.svg",
+            "simulation_2.13kg_move0.csv",
+            "simulation_2.13kg_move0.png",
+            "simulation_2.13kg_move0.svg",
+        ]
     );
+    // Same input, byte-identical plots too.
+    let png = std::fs::read(out.join("simulation_2.13kg_move0.svg")).unwrap();
+    run(&["simulate", &design_path(), "--out", &s(&out)]);
+    assert_eq!(
+        std::fs::read(out.join("simulation_2.13kg_move0.svg")).unwrap(),
+        png
+    );
+    let r = run(&[
+        "simulate",
+        &design_path(),
+        "--out",
+        &s(&out),
+        "--format",
+        "json",
+    ]);
+    let json: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(json["plots"].as_array().unwrap().len(), 2);
 }
 
 /// A Gaussian sample (Box–Muller) from the shared generator.
@@ -172,9 +195,15 @@ fn gauss(rng: &mut Rng) -> f64 {
 #[test]
 fn validate_reports_the_fit_that_the_noise_implies() {
     let dir = tempfile::tempdir().unwrap();
-    let r = run(&["simulate", &design_path(), "--out", &s(dir.path())]);
+    let r = run(&[
+        "simulate",
+        &design_path(),
+        "--out",
+        &s(dir.path()),
+        "--no-plots",
+    ]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let (header, rows) = read_csv(&dir.path().join("simulate_2.13kg_move0.csv"));
+    let (header, rows) = read_csv(&dir.path().join("simulation_2.13kg_move0.csv"));
     let n = rows.len() as f64;
     let mut rng = Rng(2024);
     // Signal, σ: noise of about a fifth of each signal's spread.
@@ -261,9 +290,10 @@ fn validate_on_a_clean_run_fits_perfectly() {
         &s(dir.path()),
         "--payload",
         "2.43",
+        "--no-plots",
     ]);
     assert_eq!(r.code, 0);
-    let csv = dir.path().join("simulate_2.43kg_move0.csv");
+    let csv = dir.path().join("simulation_2.43kg_move0.csv");
     let v = run(&[
         "validate",
         &design_path(),
@@ -370,7 +400,7 @@ fn bad_moves_are_refused_with_one_line() {
             1,
         )
     });
-    let r = run(&["simulate", &s(&p)]);
+    let r = run(&["simulate", &s(&p), "--out", &s(&d.join("o"))]);
     assert_bad_input(
         &r,
         &s(&p),
@@ -390,7 +420,7 @@ fn bad_moves_are_refused_with_one_line() {
         )
         .replacen("max_jerk_deg_per_s3 = 300.0\n", "", 1)
     });
-    let r = run(&["simulate", &s(&p)]);
+    let r = run(&["simulate", &s(&p), "--out", &s(&d.join("o"))]);
     assert_bad_input(&r, &s(&p), None, "move[0].max_jerk_deg_per_s3");
     // A sound snap-limited move runs, reaches 135° and rests there.
     let p = write_design(d, "snap.toml", |t| {
@@ -409,7 +439,7 @@ fn bad_moves_are_refused_with_one_line() {
         "json",
     ]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let (header, rows) = read_csv(&d.join("o/simulate_2.13kg_move0.csv"));
+    let (header, rows) = read_csv(&d.join("o/simulation_2.13kg_move0.csv"));
     let last = rows.last().unwrap();
     assert!((last[col(&header, "theta_m_deg")] - 135.0).abs() < 1e-9);
     assert_eq!(last[col(&header, "theta_m_dot_deg_per_s")], 0.0);
@@ -573,7 +603,7 @@ fn simulate_rank_uses_the_ranked_design_and_its_rating() {
     assert!(json["csv"]
         .as_str()
         .unwrap()
-        .ends_with("simulate_rank1_2.13kg_move0.csv"));
+        .ends_with("simulation_rank1_2.13kg_move0.csv"));
     // One spring: x = d + e − F_i/k_i, F = F_i + k_i x = k_i (d + e).
     let rope_max = json["rope_max_m"].as_f64().unwrap();
     let force = json["spring_force_max_n"].as_f64().unwrap();

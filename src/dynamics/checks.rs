@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::simulate::{motor_torque, simulate, IntegrationStats, Series, SimOptions};
+use super::simulate::{motor_torque, simulate, IntegrationStats, Sample, Series, SimOptions};
 use super::trajectory::MoveTrajectory;
 use crate::design::{Design, Move, Payload, ResolvedCompensator};
 use crate::error::{Error, InputError};
@@ -304,6 +304,25 @@ pub const CSV_COLUMNS: [&str; 18] = [
 ];
 
 impl MoveRun {
+    /// The series for the simulation plot.
+    pub fn plot_series(&self, design: &Design, title: String) -> crate::plots::SimulationSeries {
+        let samples = &self.series.samples;
+        let get = |f: &dyn Fn(&Sample) -> f64| samples.iter().map(f).collect::<Vec<f64>>();
+        crate::plots::SimulationSeries {
+            title,
+            t_s: get(&|s| s.t),
+            theta_m_deg: get(&|s| s.motor.position.to_degrees()),
+            theta_t_deg: get(&|s| s.state.theta_t.to_degrees()),
+            // Tip deflection from the motor's line, l (θt − θm).
+            tip_error_mm: get(&|s| 1e3 * self.length * (s.state.theta_t - s.motor.position)),
+            gamma_coup_nm: get(&|s| s.state.gamma_coup),
+            gamma_a_nm: get(&|s| s.state.gamma_a),
+            gamma_m_nm: self.motor_torque.clone(),
+            peak_torque_nm: design.motor.peak_torque,
+            continuous_torque_nm: design.motor.continuous_torque,
+        }
+    }
+
     /// The time series as CSV: one header line, one row per output time.
     pub fn to_csv(&self) -> String {
         let mut out = CSV_COLUMNS.join(",");

@@ -8,11 +8,11 @@ use super::checks::{run_move, Compensator, DynamicCheck, MoveRun};
 use super::trajectory::profile_label;
 use super::validate::{render_validation, validate, Measured};
 use crate::catalog::Catalog;
-use crate::cli::{catalog_path, fixed_compensator, print_stdout, to_json, Format};
+use crate::cli::{catalog_path, fixed_compensator, print_stdout, to_json, Format, OutputArgs};
 use crate::design::{Design, Payload, ResolvedCompensator};
 use crate::error::{Error, InputError};
 use crate::mechanism::{Mechanism, SpringCount};
-use crate::output::OutputDir;
+use crate::plots;
 
 /// Arguments of `gravcomp simulate`.
 #[derive(Debug, Clone)]
@@ -20,7 +20,7 @@ pub struct SimulateArgs {
     pub design: PathBuf,
     pub payload: Option<f64>,
     pub move_index: usize,
-    pub out: Option<PathBuf>,
+    pub output: OutputArgs,
     pub format: Format,
     pub catalog: Option<PathBuf>,
     pub rank: Option<usize>,
@@ -78,6 +78,7 @@ struct SimulateSummary<'a> {
     #[serde(flatten)]
     check: &'a DynamicCheck,
     csv: String,
+    plots: Vec<String>,
     rows: usize,
     integrator: super::IntegrationStats,
 }
@@ -112,6 +113,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<i32, Error> {
         .into());
     };
     let out_dir = args
+        .output
         .out
         .clone()
         .unwrap_or_else(|| Path::new("output").join(&design.name));
@@ -130,17 +132,31 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<i32, Error> {
             ranked_compensator(&design, &ranked, k, args.catalog.as_deref())?
         }
     };
-    let out = OutputDir::create(&out_dir)?;
+    let out = args.output.create(&design)?;
     let comp = Compensator::from(&resolved);
     let run = run_move(&design, &comp, &payload, mv)?;
-    let name = match args.rank {
-        None => format!("simulate_{}kg_move{}.csv", payload.mass, args.move_index),
-        Some(k) => format!(
-            "simulate_rank{k}_{}kg_move{}.csv",
-            payload.mass, args.move_index
-        ),
-    };
-    let csv_path = out.write(&name, run.to_csv().as_bytes())?;
+    let rank = args.rank.map_or(String::new(), |k| format!("_rank{k}"));
+    let stem = format!(
+        "{}{rank}_{}kg_move{}",
+        plots::names::SIMULATION,
+        payload.mass,
+        args.move_index
+    );
+    let csv_path = out.write(&format!("{stem}.csv"), run.to_csv().as_bytes())?;
+    let mut plot_files = Vec::new();
+    if !args.output.no_plots {
+        let title = format!(
+            "{}: {}, {} kg, move {} ({:.1}° → {:.1}°)",
+            design.name,
+            resolved.label,
+            payload.mass,
+            args.move_index,
+            mv.from.to_degrees(),
+            mv.to.to_degrees()
+        );
+        let [png, svg] = plots::simulation(&run.plot_series(&design, title))?.write(&out, &stem)?;
+        plot_files = vec![png.display().to_string(), svg.display().to_string()];
+    }
     let summary = SimulateSummary {
         design: &design.name,
         compensator: &resolved.label,
@@ -154,6 +170,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<i32, Error> {
         },
         check: &run.check,
         csv: csv_path.display().to_string(),
+        plots: plot_files,
         rows: run.series.samples.len(),
         integrator: run.stats(),
     };
@@ -225,9 +242,13 @@ fn render_simulation(s: &SimulateSummary, run: &MoveRun, design: &Design) -> Str
         }
     }
     let st = &s.integrator;
+    out.push_str(&format!("time series: {} ({} rows)\n", s.csv, s.rows));
+    if !s.plots.is_empty() {
+        out.push_str(&format!("plots: {}\n", s.plots.join(", ")));
+    }
     out.push_str(&format!(
-        "time series: {} ({} rows)\nintegrator: {} steps ({} rejected), {} RHS evaluations\n",
-        s.csv, s.rows, st.steps_accepted, st.steps_rejected, st.rhs_evaluations
+        "integrator: {} steps ({} rejected), {} RHS evaluations\n",
+        st.steps_accepted, st.steps_rejected, st.rhs_evaluations
     ));
     out
 }
@@ -322,7 +343,17 @@ pub fn ranked_compensator(
         per_side: count("springs_per_side")?,
         sides: count("sides")?,
     };
-    let Some(cat_path) = catalog_path(design, catalog) else {
+    // The flag, else the catalog the sweep used (if it is still there), else the design's.
+    let swept = json
+        .get("catalog")
+        .and_then(|c| c.as_str())
+        .map(PathBuf::from)
+        .filter(|p| p.is_file());
+    let Some(cat_path) = catalog
+        .map(Path::to_path_buf)
+        .or(swept)
+        .or_else(|| catalog_path(design, None))
+    else {
         return Err(InputError::flag(
             "--catalog",
             "a ranked design names a catalog part: set `catalog` in the design file or pass --catalog",

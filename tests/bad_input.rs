@@ -1,0 +1,556 @@
+//! The bad-input corpus: every case must exit with code 2, print a first line naming the file
+//! and the key (and the line where there is one), never panic, and write no output file.
+//!
+//! Cases (design file, through `gravcomp evaluate`):
+//!  1 missing key                 2 misspelled key              3 wrong type (string)
+//!  4 negative length             5 zero length                 6 negative payload mass
+//!  7 l1 ≥ l                      8 pose range above 360°       9 reversed pose range
+//! 10 zero grid step             11 negative grid step         12 NaN
+//! 13 infinite EI                14 malformed TOML             15 unknown table
+//! 16 no tuned payload           17 two tuned payloads         18 empty l1 range
+//! 19 rod below the guide        20 springs_per_side_max 0     21 both stiffness and part
+//! 22 bad objective              23 move outside pose range    24 zero move duration
+//! 25 unknown profile            26 absurd pose grid (1e9)     27 continuous > peak torque
+//! 28 negative pose start        29 integer field as float     30 file missing
+
+mod common;
+use common::*;
+use std::path::Path;
+
+struct Case {
+    name: &'static str,
+    /// (line to find, replacement); an empty `find` appends the replacement.
+    edit: (&'static str, &'static str),
+    key: &'static str,
+    has_line: bool,
+}
+
+const CASES: &[Case] = &[
+    Case {
+        name: "missing key",
+        edit: ("length_m = 2.02\n", ""),
+        key: "link.length_m",
+        has_line: true,
+    },
+    Case {
+        name: "misspelled key",
+        edit: ("length_m = 2.02", "lenght_m = 2.02"),
+        key: "link.lenght_m",
+        has_line: true,
+    },
+    Case {
+        name: "wrong type",
+        edit: ("length_m = 2.02", "length_m = \"2.02\""),
+        key: "link.length_m",
+        has_line: true,
+    },
+    Case {
+        name: "negative length",
+        edit: ("length_m = 2.02", "length_m = -2.02"),
+        key: "link.length_m",
+        has_line: true,
+    },
+    Case {
+        name: "zero length",
+        edit: ("length_m = 2.02", "length_m = 0.0"),
+        key: "link.length_m",
+        has_line: true,
+    },
+    Case {
+        name: "negative mass",
+        edit: ("mass_kg = 1.83", "mass_kg = -1.83"),
+        key: "payload[0].mass_kg",
+        has_line: true,
+    },
+    Case {
+        name: "l1 >= l",
+        edit: ("\nl1_m = 0.250", "\nl1_m = 2.5"),
+        key: "compensator.l1_m",
+        has_line: true,
+    },
+    Case {
+        name: "pose above 360",
+        edit: ("to_deg = 270.0", "to_deg = 370.0"),
+        key: "poses.to_deg",
+        has_line: true,
+    },
+    Case {
+        name: "reversed poses",
+        edit: ("to_deg = 270.0", "to_deg = 80.0"),
+        key: "poses.to_deg",
+        has_line: true,
+    },
+    Case {
+        name: "zero step",
+        edit: ("step_deg = 1.0", "step_deg = 0.0"),
+        key: "poses.step_deg",
+        has_line: true,
+    },
+    Case {
+        name: "negative step",
+        edit: ("step_deg = 1.0", "step_deg = -1.0"),
+        key: "poses.step_deg",
+        has_line: true,
+    },
+    Case {
+        name: "NaN",
+        edit: (
+            "flexural_rigidity_n_m2 = 841.78",
+            "flexural_rigidity_n_m2 = nan",
+        ),
+        key: "link.flexural_rigidity_n_m2",
+        has_line: true,
+    },
+    Case {
+        name: "infinite",
+        edit: (
+            "flexural_rigidity_n_m2 = 841.78",
+            "flexural_rigidity_n_m2 = inf",
+        ),
+        key: "link.flexural_rigidity_n_m2",
+        has_line: true,
+    },
+    Case {
+        name: "malformed TOML",
+        edit: ("[motor]", "[motor"),
+        key: "motor",
+        has_line: true,
+    },
+    Case {
+        name: "unknown table",
+        edit: ("", "\n[extra]\nfoo = 1\n"),
+        key: "extra",
+        has_line: true,
+    },
+    Case {
+        name: "no tuned payload",
+        edit: ("tuned = true", ""),
+        key: "payload",
+        has_line: false,
+    },
+    Case {
+        name: "two tuned payloads",
+        edit: ("mass_kg = 2.43", "mass_kg = 2.43\ntuned = true"),
+        key: "payload",
+        has_line: false,
+    },
+    Case {
+        name: "empty l1 range",
+        edit: ("l1_max_m = 0.60", "l1_max_m = 0.05"),
+        key: "search.l1_max_m",
+        has_line: true,
+    },
+    Case {
+        name: "rod below guide",
+        edit: ("rod_height_limit_m = 1.5", "rod_height_limit_m = 0.12"),
+        key: "search.rod_height_limit_m",
+        has_line: true,
+    },
+    Case {
+        name: "zero spring count",
+        edit: ("springs_per_side_max = 3", "springs_per_side_max = 0"),
+        key: "search.springs_per_side_max",
+        has_line: true,
+    },
+    Case {
+        name: "stiffness and part",
+        edit: ("\nl1_m = 0.250", "\nl1_m = 0.250\npart_number = \"X\""),
+        key: "compensator.stiffness_total_n_per_m",
+        has_line: true,
+    },
+    Case {
+        name: "bad objective",
+        edit: ("objective = \"max\"", "objective = \"mean\""),
+        key: "search.objective",
+        has_line: true,
+    },
+    Case {
+        name: "move outside poses",
+        edit: ("to_deg = 135.0", "to_deg = 30.0"),
+        key: "move[0].to_deg",
+        has_line: true,
+    },
+    Case {
+        name: "zero duration",
+        edit: ("duration_s = 2.0", "duration_s = 0.0"),
+        key: "move[0].duration_s",
+        has_line: true,
+    },
+    Case {
+        name: "unknown profile",
+        edit: ("profile = \"poly7\"", "profile = \"cubic\""),
+        key: "move[0].profile",
+        has_line: true,
+    },
+    Case {
+        name: "absurd pose grid",
+        edit: ("step_deg = 1.0", "step_deg = 1e-7"),
+        key: "poses.step_deg",
+        has_line: true,
+    },
+    Case {
+        name: "continuous above peak",
+        edit: (
+            "continuous_torque_n_m = 108.0",
+            "continuous_torque_n_m = 200.0",
+        ),
+        key: "motor.continuous_torque_n_m",
+        has_line: true,
+    },
+    Case {
+        name: "negative pose",
+        edit: ("from_deg = 90.0", "from_deg = -10.0"),
+        key: "poses.from_deg",
+        has_line: true,
+    },
+    Case {
+        name: "float count",
+        edit: ("springs_per_side_min = 1", "springs_per_side_min = 1.5"),
+        key: "search.springs_per_side_min",
+        has_line: true,
+    },
+];
+
+fn design_text() -> String {
+    std::fs::read_to_string(repo_file("designs/cambera2018.toml")).unwrap()
+}
+
+fn check_first_line(stderr: &str, file: &Path, key: &str, has_line: bool, what: &str) {
+    assert!(!stderr.contains("panicked"), "{what}: panic\n{stderr}");
+    let first = stderr.lines().next().unwrap_or("");
+    let name = file.file_name().unwrap().to_str().unwrap();
+    assert!(
+        first.contains(name),
+        "{what}: first line does not name the file: {first}"
+    );
+    assert!(
+        first.contains(key),
+        "{what}: first line does not name `{key}`: {first}"
+    );
+    if has_line {
+        let after = &first[first.find(name).unwrap() + name.len()..];
+        let line_col = after
+            .strip_prefix(':')
+            .and_then(|r| r.split(':').next())
+            .unwrap_or("");
+        assert!(
+            line_col.parse::<usize>().is_ok(),
+            "{what}: no line number: {first}"
+        );
+    }
+}
+
+#[test]
+fn design_file_corpus() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = design_text();
+    for case in CASES {
+        let (find, replace) = case.edit;
+        let text = if find.is_empty() {
+            format!("{base}{replace}")
+        } else {
+            assert!(
+                base.contains(find),
+                "{}: `{find}` not in the design file",
+                case.name
+            );
+            base.replacen(find, replace, 1)
+        };
+        let path = dir.path().join("bad_design.toml");
+        std::fs::write(&path, text).unwrap();
+        let out = bin().arg("evaluate").arg(&path).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{}: exit code\n{stderr}",
+            case.name
+        );
+        check_first_line(&stderr, &path, case.key, case.has_line, case.name);
+    }
+}
+
+#[test]
+fn a_missing_design_file_is_bad_input() {
+    let out = bin()
+        .args(["evaluate", "no/such/design.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr
+            .lines()
+            .next()
+            .unwrap()
+            .contains("no/such/design.toml"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn errors_show_the_line_with_a_caret() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("d.toml");
+    std::fs::write(
+        &path,
+        design_text().replace("length_m = 2.02", "length_m = -2.02"),
+    )
+    .unwrap();
+    let out = bin().arg("evaluate").arg(&path).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("length_m = -2.02"), "{stderr}");
+    let caret = stderr
+        .lines()
+        .find(|l| l.contains('^'))
+        .expect("a caret line");
+    let code = stderr
+        .lines()
+        .find(|l| l.contains("length_m = -2.02"))
+        .unwrap();
+    assert_eq!(caret.find('^'), code.find("-2.02"), "caret under the value");
+}
+
+// Catalog cases (through `gravcomp sweep --catalog`):
+// 31 malformed TOML      32 missing rate          33 negative rate        34 NaN rate
+// 35 negative tension    36 max load ≤ tension    37 duplicate part       38 rate as string
+// 39 empty catalog       40 unknown key           41 zero free length     42 infinite max load
+// 43 missing part number
+
+const GOOD_SPRING: &str = "[[spring]]\nvendor = \"V\"\npart_number = \"P1\"\nrate_n_per_m = 300.0\ninitial_tension_n = 5.0\nfree_length_m = 0.1\nmax_extension_m = 0.5\nmax_load_n = 200.0\n";
+
+struct CatalogCase {
+    name: &'static str,
+    edit: (&'static str, &'static str),
+    key: &'static str,
+    has_line: bool,
+}
+
+const CATALOG_CASES: &[CatalogCase] = &[
+    CatalogCase {
+        name: "malformed",
+        edit: ("[[spring]]", "[[spring]"),
+        key: "spring",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "missing rate",
+        edit: ("rate_n_per_m = 300.0\n", ""),
+        key: "spring[1].rate_n_per_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "negative rate",
+        edit: ("rate_n_per_m = 300.0", "rate_n_per_m = -300.0"),
+        key: "spring[1].rate_n_per_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "NaN rate",
+        edit: ("rate_n_per_m = 300.0", "rate_n_per_m = nan"),
+        key: "spring[1].rate_n_per_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "negative tension",
+        edit: ("initial_tension_n = 5.0", "initial_tension_n = -5.0"),
+        key: "spring[1].initial_tension_n",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "load below tension",
+        edit: ("max_load_n = 200.0", "max_load_n = 4.0"),
+        key: "spring[1].max_load_n",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "duplicate",
+        edit: ("part_number = \"P2\"", "part_number = \"P1\""),
+        key: "spring[1].part_number",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "rate as string",
+        edit: ("rate_n_per_m = 300.0", "rate_n_per_m = \"300\""),
+        key: "rate_n_per_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "unknown key",
+        edit: (
+            "free_length_m = 0.1",
+            "free_length_m = 0.1\nfree_lenght_m = 0.1",
+        ),
+        key: "free_lenght_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "zero free length",
+        edit: ("free_length_m = 0.1", "free_length_m = 0.0"),
+        key: "spring[1].free_length_m",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "infinite load",
+        edit: ("max_load_n = 200.0", "max_load_n = inf"),
+        key: "spring[1].max_load_n",
+        has_line: true,
+    },
+    CatalogCase {
+        name: "missing part number",
+        edit: ("part_number = \"P2\"\n", ""),
+        key: "spring[1].part_number",
+        has_line: true,
+    },
+];
+
+fn sweep_with_catalog(catalog: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    bin()
+        .args([
+            "sweep",
+            repo_file("designs/cambera2018.toml").to_str().unwrap(),
+            "--catalog",
+        ])
+        .arg(catalog)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn catalog_corpus() {
+    let dir = tempfile::tempdir().unwrap();
+    for case in CATALOG_CASES {
+        // The first record is good; the edit applies to the second (P2).
+        let second = GOOD_SPRING.replace("P1", "P2");
+        let (find, replace) = case.edit;
+        let text = if case.name == "malformed" {
+            format!("{GOOD_SPRING}\n{}", second.replacen(find, replace, 1))
+        } else {
+            assert!(second.contains(find), "{}", case.name);
+            format!("{GOOD_SPRING}\n{}", second.replacen(find, replace, 1))
+        };
+        let path = dir.path().join("bad_catalog.toml");
+        std::fs::write(&path, text).unwrap();
+        let out_dir = dir.path().join("out");
+        let out = sweep_with_catalog(&path, &out_dir, &[]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{}: exit code\n{stderr}",
+            case.name
+        );
+        check_first_line(&stderr, &path, case.key, case.has_line, case.name);
+        assert!(
+            !out_dir.join("ranked.json").exists(),
+            "{}: output written",
+            case.name
+        );
+    }
+}
+
+#[test]
+fn skip_invalid_leaves_out_bad_records_and_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let real = std::fs::read_to_string(repo_file("catalogs/real_extension_springs.toml")).unwrap();
+    let bad = GOOD_SPRING
+        .replace("P1", "BAD")
+        .replace("rate_n_per_m = 300.0", "rate_n_per_m = -1.0");
+    let path = dir.path().join("mixed.toml");
+    std::fs::write(&path, format!("{real}\n{bad}")).unwrap();
+    let out = sweep_with_catalog(&path, dir.path(), &["--skip-invalid", "--top", "3"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(
+        stderr.contains("skipped") && stderr.contains("BAD"),
+        "{stderr}"
+    );
+    let refused = sweep_with_catalog(&path, &dir.path().join("strict"), &["--top", "3"]);
+    assert_eq!(refused.status.code(), Some(2));
+}
+
+#[test]
+fn empty_catalog_corpus_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("empty.toml");
+    std::fs::write(&path, "").unwrap();
+    let out = sweep_with_catalog(&path, &dir.path().join("out"), &[]);
+    assert_eq!(out.status.code(), Some(2));
+    check_first_line(
+        &String::from_utf8_lossy(&out.stderr),
+        &path,
+        "spring",
+        false,
+        "empty",
+    );
+}
+
+// Command-line and output-path cases:
+// 44 --top 0   45 --top abc   46 --objective mean   47 --format xml   48 unknown flag
+// 49 --out under a regular file   50 --out that cannot be created
+
+#[test]
+fn flag_corpus() {
+    let design = repo_file("designs/cambera2018.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["--top", "0"], "--top"),
+        (&["--top", "abc"], "--top"),
+        (&["--objective", "mean"], "--objective"),
+        (&["--format", "xml"], "--format"),
+        (&["--frobnicate"], "--frobnicate"),
+    ];
+    for (flags, key) in cases {
+        let out = bin()
+            .arg("sweep")
+            .arg(&design)
+            .arg("--out")
+            .arg(dir.path())
+            .args(*flags)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{flags:?}\n{stderr}");
+        assert!(
+            stderr.lines().next().unwrap().contains(key),
+            "{flags:?}: {stderr}"
+        );
+        assert!(!stderr.contains("panicked"));
+    }
+    assert!(!dir.path().join("ranked.json").exists());
+}
+
+#[test]
+fn unwritable_output_folders_are_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let design = repo_file("designs/cambera2018.toml");
+    for out_dir in [
+        file.join("sub"),
+        std::path::PathBuf::from("/proc/gravcomp/out"),
+    ] {
+        let out = bin()
+            .arg("sweep")
+            .arg(&design)
+            .arg("--out")
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{}\n{stderr}",
+            out_dir.display()
+        );
+        let first = stderr.lines().next().unwrap();
+        assert!(
+            first.contains(out_dir.to_str().unwrap()) && first.contains("--out"),
+            "{first}"
+        );
+    }
+}
