@@ -4,12 +4,15 @@
 //! The modules are layered, each depending only on those listed before it:
 //! [`error`] → [`output`] (atomic files) → [`plots`] (drawing over plain data) → [`model`] (the
 //! physics of MODEL.md) → [`mechanism`] (real springs) → [`tomlfile`], [`catalog`], [`design`]
-//! (the input files) → [`evaluate`] (statics reports) → [`search`] (the sweep) → [`report`]
-//! (tables, JSON, CSV) → [`cli`] (a thin command line).
+//! (the input files) → [`evaluate`] (statics reports), [`dynamics`] (trajectories, simulation,
+//! the dynamic check, validation) → [`search`] (the sweep) → [`report`] (tables, JSON, CSV) →
+//! [`cli`] (a thin command line; `dynamics::commands` holds its `simulate` and `validate`
+//! handlers).
 
 pub mod catalog;
 pub mod cli;
 pub mod design;
+pub mod dynamics;
 pub mod error;
 pub mod evaluate;
 pub mod mechanism;
