@@ -13,7 +13,8 @@ use crate::error::{Error, InputError};
 use crate::evaluate;
 use crate::output::OutputDir;
 use crate::plots;
-use crate::report::{self, RankedFile};
+use crate::ranking;
+use crate::report::{self, RankedFile, SweepOutputs};
 use crate::search::{self, SweepSettings};
 
 const EXIT_CODES: &str = "\
@@ -430,34 +431,22 @@ fn run_sweep(args: &SweepArgs) -> Result<i32, Error> {
             out.path.display()
         )));
     }
+    let checked = ranking::check_and_rank(&design, result.designs.clone());
     let file = RankedFile::new(
         &design,
         &catalog_file.display().to_string(),
         objective,
         &result,
+        &checked,
     );
-    let json = to_json(&file)? + "\n";
-    let csv = report::ranked_csv(&file)?;
-    out.write("ranked.json", json.as_bytes())?;
-    out.write("ranked.csv", csv.as_bytes())?;
-    let mut plot_files = Vec::new();
-    if !args.output.no_plots && !result.designs.is_empty() {
-        let fixed = design.resolve_fixed(Some(&catalog))?;
-        let plot = report::sweep_residual_plot(&design, &fixed, &result.designs)?;
-        plots::residual_torque(&plot)?.write(&out, plots::names::RESIDUAL_TORQUE)?;
-        plot_files.push((
-            "Residual coupling torque against motor angle",
-            "residual_torque.png",
-        ));
-    }
-    out.write(
-        "report.md",
-        report::markdown(&design, &file, &plot_files).as_bytes(),
-    )?;
+    let fixed = design.resolve_fixed(Some(&catalog))?;
+    let outputs = SweepOutputs::render(&design, &file, &fixed, &checked, !args.output.no_plots)?;
+    outputs.write(&out)?;
+    let (json, csv) = (&outputs.json, &outputs.csv);
     match args.format {
         Format::Table => print_stdout(&report::ranked_table(&file)),
-        Format::Json => print_stdout(&json),
-        Format::Csv => print_stdout(&csv),
+        Format::Json => print_stdout(json),
+        Format::Csv => print_stdout(csv),
     }
     if result.designs.is_empty() {
         return Err(Error::NoFeasible(format!(

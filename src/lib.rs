@@ -19,6 +19,7 @@ pub mod mechanism;
 pub mod model;
 pub mod output;
 pub mod plots;
+pub mod ranking;
 pub mod report;
 pub mod search;
 pub mod tomlfile;

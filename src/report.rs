@@ -4,12 +4,13 @@
 use serde::Serialize;
 
 use crate::design::{Design, Objective, ResolvedCompensator};
+use crate::dynamics::{run_move, Compensator};
 use crate::error::Error;
 use crate::evaluate::evaluate;
-use crate::plots::{ResidualPlot, Series, SeriesKind};
-use crate::search::{
-    pruned_summary, IdealDesign, PayloadResidual, PruneCounts, RankedDesign, SweepResult,
-};
+use crate::output::OutputDir;
+use crate::plots::{Rendered, ResidualPlot, Series, SeriesKind, TradeoffPlot, TradeoffPoint};
+use crate::ranking::{self, CheckedDesign, DynamicSummary, MoveCheck};
+use crate::search::{pruned_summary, IdealDesign, PayloadResidual, PruneCounts, SweepResult};
 
 /// One ranked design, flat, as in `ranked.json` (`designs[]`).
 #[derive(Debug, Clone, Serialize)]
@@ -45,10 +46,25 @@ pub struct DesignRow {
     pub spring_max_load_n: f64,
     pub outside_identified_model: bool,
     pub residual_by_payload: Vec<PayloadResidual>,
+    /// The dynamic check, worst over payloads × moves; absent when the design file has no
+    /// moves.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_motor_torque_nm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rms_motor_torque_nm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tip_vibration_pp_mm: Option<f64>,
+    /// Every limit of the static and the dynamic check holds.
+    pub passes_limits: bool,
+    pub violations: Vec<String>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub dynamic_checks: Vec<MoveCheck>,
 }
 
 impl DesignRow {
-    pub fn new(rank: usize, d: &RankedDesign, design: &Design) -> DesignRow {
+    pub fn new(rank: usize, c: &CheckedDesign, design: &Design) -> DesignRow {
+        let d = &c.design;
+        let dy = c.dynamics.as_ref();
         let m = &d.mechanism;
         let a = &d.assessment;
         DesignRow {
@@ -80,6 +96,12 @@ impl DesignRow {
             spring_max_load_n: m.rating.max_load,
             outside_identified_model: design.outside_identified_model(m.l1),
             residual_by_payload: a.residual_by_payload.clone(),
+            peak_motor_torque_nm: dy.map(|x| x.peak_motor_torque_nm),
+            rms_motor_torque_nm: dy.map(|x| x.rms_motor_torque_nm),
+            tip_vibration_pp_mm: dy.map(|x| x.tip_vibration_pp_mm),
+            passes_limits: c.passes(),
+            violations: dy.map(|x| x.violations.clone()).unwrap_or_default(),
+            dynamic_checks: dy.map(|x| x.checks.clone()).unwrap_or_default(),
         }
     }
 }
@@ -96,10 +118,12 @@ pub struct IdealRow {
     pub worst_theta_m_deg: f64,
     pub reduction_at_180deg_percent: f64,
     pub residual_by_payload: Vec<PayloadResidual>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dynamics: Option<DynamicSummary>,
 }
 
-impl From<&IdealDesign> for IdealRow {
-    fn from(i: &IdealDesign) -> Self {
+impl IdealRow {
+    pub fn new(i: &IdealDesign, design: &Design) -> Self {
         let a = &i.assessment;
         IdealRow {
             stiffness_total_n_per_m: i.stiffness,
@@ -111,6 +135,7 @@ impl From<&IdealDesign> for IdealRow {
             worst_theta_m_deg: a.worst_theta_m_deg,
             reduction_at_180deg_percent: a.reduction_at_180deg_percent,
             residual_by_payload: a.residual_by_payload.clone(),
+            dynamics: ranking::check(design, &Compensator::Ideal(i.geometry.spring(i.stiffness))),
         }
     }
 }
@@ -132,11 +157,13 @@ pub struct RankedFile {
 }
 
 impl RankedFile {
+    /// `checked` are the sweep's designs after the dynamic check, in their final order.
     pub fn new(
         design: &Design,
         catalog: &str,
         objective: Objective,
         r: &SweepResult,
+        checked: &[CheckedDesign],
     ) -> RankedFile {
         RankedFile {
             design: design.name.clone(),
@@ -146,14 +173,13 @@ impl RankedFile {
             pose_step_deg: design.poses.step_deg,
             candidates: r.candidates,
             feasible: r.feasible,
-            designs: r
-                .designs
+            designs: checked
                 .iter()
                 .enumerate()
                 .map(|(i, d)| DesignRow::new(i + 1, d, design))
                 .collect(),
             pruned: r.pruned.clone(),
-            ideal_reference: r.ideal.as_ref().map(IdealRow::from),
+            ideal_reference: r.ideal.as_ref().map(|i| IdealRow::new(i, design)),
         }
     }
 }
@@ -181,6 +207,10 @@ pub fn ranked_csv(f: &RankedFile) -> Result<String, Error> {
         "rod_height_m",
         "extension_at_180deg_m",
         "force_max_per_spring_n",
+        "peak_motor_torque_nm",
+        "rms_motor_torque_nm",
+        "tip_vibration_pp_mm",
+        "passes_limits",
     ]
     .map(String::from)
     .to_vec();
@@ -212,6 +242,10 @@ pub fn ranked_csv(f: &RankedFile) -> Result<String, Error> {
             d.rod_height_m.to_string(),
             d.extension_at_180deg_m.to_string(),
             d.force_max_per_spring_n.to_string(),
+            opt(d.peak_motor_torque_nm),
+            opt(d.rms_motor_torque_nm),
+            opt(d.tip_vibration_pp_mm),
+            d.passes_limits.to_string(),
         ];
         row.extend(
             d.residual_by_payload
@@ -222,6 +256,151 @@ pub fn ranked_csv(f: &RankedFile) -> Result<String, Error> {
     }
     let bytes = w.into_inner().map_err(|e| Error::Internal(e.to_string()))?;
     String::from_utf8(bytes).map_err(|e| Error::Internal(e.to_string()))
+}
+
+/// One column of the ranked table: header, unit, width, and the cell of a design.
+struct Column {
+    name: &'static str,
+    unit: &'static str,
+    width: usize,
+    cell: fn(&DesignRow) -> String,
+}
+
+const COLUMNS: &[Column] = &[
+    Column {
+        name: "rank",
+        unit: "",
+        width: 4,
+        cell: |d| d.rank.to_string(),
+    },
+    Column {
+        name: "vendor",
+        unit: "",
+        width: 13,
+        cell: |d| truncate(&d.vendor, 13),
+    },
+    Column {
+        name: "part",
+        unit: "",
+        width: 12,
+        cell: |d| truncate(&d.part_number, 12),
+    },
+    Column {
+        name: "n/sd",
+        unit: "",
+        width: 4,
+        cell: |d| d.springs_per_side.to_string(),
+    },
+    Column {
+        name: "K",
+        unit: "(N/m)",
+        width: 7,
+        cell: |d| format!("{:.1}", d.stiffness_total_n_per_m),
+    },
+    Column {
+        name: "l1",
+        unit: "(m)",
+        width: 5,
+        cell: |d| format!("{:.3}", d.l1_m),
+    },
+    Column {
+        name: "l_s",
+        unit: "(m)",
+        width: 5,
+        cell: |d| format!("{:.3}", d.l_s_m),
+    },
+    Column {
+        name: "e",
+        unit: "(mm)",
+        width: 5,
+        cell: |d| format!("{:.1}", d.pre_extension_m * 1e3),
+    },
+    Column {
+        name: "worst|Γ|",
+        unit: "(N·m)",
+        width: 8,
+        cell: |d| format!("{:.4}", d.worst_residual_nm),
+    },
+    Column {
+        name: "at θm",
+        unit: "(deg)",
+        width: 5,
+        cell: |d| format!("{:.0}", d.worst_theta_m_deg),
+    },
+    Column {
+        name: "red@180",
+        unit: "(%)",
+        width: 7,
+        cell: |d| format!("{:.2}", d.reduction_at_180deg_percent),
+    },
+    Column {
+        name: "ext",
+        unit: "(%)",
+        width: 5,
+        cell: |d| format!("{:.1}", d.extension_used_percent),
+    },
+    Column {
+        name: "load",
+        unit: "(%)",
+        width: 5,
+        cell: |d| format!("{:.1}", d.load_used_percent),
+    },
+    Column {
+        name: "rod",
+        unit: "(m)",
+        width: 5,
+        cell: |d| format!("{:.3}", d.rod_height_m),
+    },
+    Column {
+        name: "peakΓm",
+        unit: "(N·m)",
+        width: 6,
+        cell: |d| opt_fmt(d.peak_motor_torque_nm, 1),
+    },
+    Column {
+        name: "rmsΓm",
+        unit: "(N·m)",
+        width: 6,
+        cell: |d| opt_fmt(d.rms_motor_torque_nm, 1),
+    },
+    Column {
+        name: "vib",
+        unit: "(mm)",
+        width: 5,
+        cell: |d| opt_fmt(d.tip_vibration_pp_mm, 1),
+    },
+    Column {
+        name: "pass",
+        unit: "",
+        width: 4,
+        cell: |d| {
+            if d.passes_limits {
+                "yes".into()
+            } else {
+                "NO".into()
+            }
+        },
+    },
+];
+
+fn opt_fmt(x: Option<f64>, decimals: usize) -> String {
+    x.map_or("-".into(), |v| format!("{v:.decimals$}"))
+}
+
+fn table_line(cells: impl Iterator<Item = String>) -> String {
+    let line: Vec<String> = COLUMNS
+        .iter()
+        .zip(cells)
+        .map(|(c, v)| {
+            // Text columns left, numbers right.
+            if matches!(c.name, "vendor" | "part") {
+                format!("{v:<w$}", w = c.width)
+            } else {
+                format!("{v:>w$}", w = c.width)
+            }
+        })
+        .collect();
+    line.join(" ").trim_end().to_string() + "\n"
 }
 
 /// The ranked table for people.
@@ -238,67 +417,58 @@ pub fn ranked_table(f: &RankedFile) -> String {
         f.pose_range_deg[0],
         f.pose_range_deg[1],
     );
-    s += &format!(
-        "{:>4} {:<13} {:<12} {:>5} {:>8} {:>6} {:>6} {:>7} {:>8} {:>6} {:>7} {:>6} {:>6} {:>6}\n",
-        "rank",
-        "vendor",
-        "part",
-        "n/sd",
-        "K",
-        "l1",
-        "l_s",
-        "e",
-        "worst|Γ|",
-        "at θm",
-        "red@180",
-        "ext",
-        "load",
-        "rod"
-    );
-    s += &format!(
-        "{:>4} {:<13} {:<12} {:>5} {:>8} {:>6} {:>6} {:>7} {:>8} {:>6} {:>7} {:>6} {:>6} {:>6}\n",
-        "", "", "", "", "(N/m)", "(m)", "(m)", "(mm)", "(N·m)", "(deg)", "(%)", "(%)", "(%)", "(m)"
-    );
+    s += &table_line(COLUMNS.iter().map(|c| c.name.to_string()));
+    s += &table_line(COLUMNS.iter().map(|c| c.unit.to_string()));
     for d in &f.designs {
-        s += &format!(
-            "{:>4} {:<13} {:<12} {:>5} {:>8.1} {:>6.3} {:>6.3} {:>7.1} {:>8.4} {:>6.0} {:>7.2} {:>6.1} {:>6.1} {:>6.3}{}\n",
-            d.rank,
-            truncate(&d.vendor, 13),
-            truncate(&d.part_number, 12),
-            d.springs_per_side,
-            d.stiffness_total_n_per_m,
-            d.l1_m,
-            d.l_s_m,
-            d.pre_extension_m * 1e3,
-            d.worst_residual_nm,
-            d.worst_theta_m_deg,
-            d.reduction_at_180deg_percent,
-            d.extension_used_percent,
-            d.load_used_percent,
-            d.rod_height_m,
-            if d.outside_identified_model { "  *" } else { "" },
-        );
+        let mut line = table_line(COLUMNS.iter().map(|c| (c.cell)(d)));
+        if d.outside_identified_model {
+            line.insert_str(line.len() - 1, "  *");
+        }
+        s += &line;
     }
     if let Some(i) = &f.ideal_reference {
-        s += &format!(
-            "{:>4} {:<26} {:>5} {:>8.1} {:>6.3} {:>6.3} {:>7.1} {:>8.4} {:>6.0} {:>7.2}\n",
-            "ref",
-            "ideal continuous spring",
-            "-",
-            i.stiffness_total_n_per_m,
-            i.l1_m,
-            i.l_s_m,
-            i.pre_extension_m * 1e3,
-            i.worst_residual_nm,
-            i.worst_theta_m_deg,
-            i.reduction_at_180deg_percent,
-        );
+        let dy = i.dynamics.as_ref();
+        let cells = [
+            "ref".to_string(),
+            "ideal spring".into(),
+            "(custom)".into(),
+            "-".into(),
+            format!("{:.1}", i.stiffness_total_n_per_m),
+            format!("{:.3}", i.l1_m),
+            format!("{:.3}", i.l_s_m),
+            format!("{:.1}", i.pre_extension_m * 1e3),
+            format!("{:.4}", i.worst_residual_nm),
+            format!("{:.0}", i.worst_theta_m_deg),
+            format!("{:.2}", i.reduction_at_180deg_percent),
+            "-".into(),
+            "-".into(),
+            "-".into(),
+            opt_fmt(dy.map(|d| d.peak_motor_torque_nm), 1),
+            opt_fmt(dy.map(|d| d.rms_motor_torque_nm), 1),
+            opt_fmt(dy.map(|d| d.tip_vibration_pp_mm), 1),
+            dy.map_or("-".into(), |d| {
+                if d.passes_limits {
+                    "yes".into()
+                } else {
+                    "NO".into()
+                }
+            }),
+        ];
+        s += &table_line(cells.into_iter());
     }
     if f.designs.iter().any(|d| d.outside_identified_model) {
         s += "* l1 far from where the lumped masses were identified: the model is extrapolated\n";
     }
+    if let Some(d) = f.designs.iter().find(|d| !d.passes_limits) {
+        s += &format!("rank {} fails: {}\n", d.rank, d.violations.join("; "));
+    }
     s += &format!("pruned: {}\n", pruned_summary(&f.pruned));
     s
+}
+
+/// An optional number in a CSV cell: empty when absent.
+fn opt(x: Option<f64>) -> String {
+    x.map_or(String::new(), |v| v.to_string())
 }
 
 fn truncate(s: &str, n: usize) -> String {
@@ -317,14 +487,15 @@ pub const PLOTTED_DESIGNS: usize = 5;
 pub fn sweep_residual_plot(
     design: &Design,
     fixed: &ResolvedCompensator,
-    designs: &[RankedDesign],
+    designs: &[CheckedDesign],
 ) -> Result<ResidualPlot, Error> {
     let mut plot = evaluate(design, fixed.spring)?.residual_plot();
     plot.title = format!(
         "{}: residual coupling torque of the best designs",
         design.name
     );
-    for (i, d) in designs.iter().take(PLOTTED_DESIGNS).enumerate() {
+    let best = designs.iter().map(|c| &c.design).take(PLOTTED_DESIGNS);
+    for (i, d) in best.enumerate() {
         let eval = evaluate(design, d.mechanism.spring())?;
         let label = format!(
             "#{} {} {} ×{}/side",
@@ -346,6 +517,143 @@ pub fn sweep_residual_plot(
         }
     }
     Ok(plot)
+}
+
+/// The trade-off between the static residual and the motor's RMS torque in the dynamic check;
+/// `None` without moves.
+pub fn tradeoff_plot(design: &Design, f: &RankedFile) -> Option<TradeoffPlot> {
+    let points: Vec<TradeoffPoint> = f
+        .designs
+        .iter()
+        .filter_map(|d| {
+            Some(TradeoffPoint {
+                label: format!("#{} {} ×{}", d.rank, d.part_number, d.springs_per_side),
+                springs_per_side: d.springs_per_side,
+                worst_residual_nm: d.worst_residual_nm,
+                rms_motor_torque_nm: d.rms_motor_torque_nm?,
+                passes: d.passes_limits,
+            })
+        })
+        .collect();
+    (!points.is_empty()).then(|| TradeoffPlot {
+        title: format!(
+            "{}: static residual against RMS motor torque (worst over payloads and moves)",
+            design.name
+        ),
+        points,
+    })
+}
+
+/// Everything a sweep writes, rendered in memory first.
+pub struct SweepOutputs {
+    pub json: String,
+    pub csv: String,
+    pub markdown: String,
+    /// (stem, title, drawing).
+    pub plots: Vec<(&'static str, &'static str, Rendered)>,
+}
+
+impl SweepOutputs {
+    pub fn render(
+        design: &Design,
+        file: &RankedFile,
+        fixed: &ResolvedCompensator,
+        checked: &[CheckedDesign],
+        with_plots: bool,
+    ) -> Result<SweepOutputs, Error> {
+        let mut plots = Vec::new();
+        if with_plots && !checked.is_empty() {
+            let residual = sweep_residual_plot(design, fixed, checked)?;
+            plots.push((
+                crate::plots::names::RESIDUAL_TORQUE,
+                "Residual coupling torque against motor angle",
+                crate::plots::residual_torque(&residual)?,
+            ));
+            if let Some(t) = tradeoff_plot(design, file) {
+                plots.push((
+                    crate::plots::names::TRADEOFF,
+                    "Trade-off: static residual against RMS motor torque",
+                    crate::plots::tradeoff(&t)?,
+                ));
+            }
+            if let (Some(best), Some(mv)) = (checked.first(), design.moves.first()) {
+                let payload = design.tuned_payload();
+                let run = run_move(
+                    design,
+                    &Compensator::Real(best.design.mechanism),
+                    payload,
+                    mv,
+                )?;
+                let title = format!(
+                    "{}: #1 {} {}, {} kg, move 0",
+                    design.name, best.design.vendor, best.design.part_number, payload.mass
+                );
+                plots.push((
+                    "simulation_rank1",
+                    "Simulation of the #1 design (tuned payload, first move)",
+                    crate::plots::simulation(&run.plot_series(design, title))?,
+                ));
+            }
+        }
+        let files: Vec<(&str, String)> = plots
+            .iter()
+            .map(|(stem, title, _)| (*title, format!("{stem}.png")))
+            .collect();
+        let refs: Vec<(&str, &str)> = files.iter().map(|(t, f)| (*t, f.as_str())).collect();
+        Ok(SweepOutputs {
+            json: crate::cli::to_json(file)? + "\n",
+            csv: ranked_csv(file)?,
+            markdown: markdown(design, file, &refs),
+            plots,
+        })
+    }
+
+    /// Write every file atomically.
+    pub fn write(&self, out: &OutputDir) -> Result<(), Error> {
+        out.write("ranked.json", self.json.as_bytes())?;
+        out.write("ranked.csv", self.csv.as_bytes())?;
+        for (stem, _, r) in &self.plots {
+            r.write(out, stem)?;
+        }
+        out.write("report.md", self.markdown.as_bytes())?;
+        Ok(())
+    }
+}
+
+/// The dynamic-check part of `report.md`: one row per design × payload × move.
+fn dynamics_section(f: &RankedFile) -> String {
+    if f.designs.iter().all(|d| d.dynamic_checks.is_empty()) {
+        return "\nNo `[[move]]` in the design file: no dynamic check.\n".into();
+    }
+    let mut s = String::from(
+        "\n## Dynamic check\n\nEvery ranked design, every payload, every move of the design file, simulated from static \
+         equilibrium with θm(t) prescribed. Designs that pass every limit rank first. The model has no \
+         structural damping, so the tip vibration during the hold is a worst case.\n\n\
+         | rank | payload (kg) | move | peak Γm (N·m) | RMS Γm (N·m) | peak Γcoup (N·m) | tip vibration p-p (mm) | f1 (Hz) | passes |\n\
+         |---:|---:|---:|---:|---:|---:|---:|---:|---|\n",
+    );
+    for d in &f.designs {
+        for c in &d.dynamic_checks {
+            let k = &c.check;
+            s += &format!(
+                "| {} | {} | {} | {:.1} | {:.1} | {:.2} | {:.1} | {:.3} | {} |\n",
+                d.rank,
+                c.payload_kg,
+                c.move_index,
+                k.peak_motor_torque_nm,
+                k.rms_motor_torque_nm,
+                k.peak_coupling_torque_nm,
+                k.tip_vibration_pp_mm,
+                k.first_frequency_hz,
+                if k.passes_limits {
+                    "yes".to_string()
+                } else {
+                    k.violations.join("; ")
+                },
+            );
+        }
+    }
+    s
 }
 
 /// `report.md`: the whole story of a sweep in one file next to its plots.
@@ -446,6 +754,7 @@ pub fn markdown(design: &Design, f: &RankedFile, plot_files: &[(&str, &str)]) ->
             );
         }
     }
+    s += &dynamics_section(f);
     s += &format!("\n## Pruning\n\n{}\n", pruned_summary(&f.pruned));
     if !plot_files.is_empty() {
         s += "\n## Plots\n\n";

@@ -240,3 +240,137 @@ fn sweep_output_is_identical_whatever_the_thread_count() {
         "outputs differ between 1 and 2 threads"
     );
 }
+
+/// The dynamic check re-ranks: with the motor's peak torque set between the designs' peaks,
+/// every passing design comes before every failing one, each group in the static order, and a
+/// failing design names its violation.
+#[test]
+fn designs_that_pass_the_dynamic_check_rank_first() {
+    use gravcomp::ranking::check_and_rank;
+    let mut design = cambera();
+    let catalog = Catalog::load(design.catalog.as_ref().unwrap(), false).unwrap();
+    let designs = run(&design, &catalog, 12).designs;
+    let peaks: Vec<f64> = check_and_rank(&design, designs.clone())
+        .iter()
+        .map(|c| c.dynamics.as_ref().unwrap().peak_motor_torque_nm)
+        .collect();
+    let mut sorted = peaks.clone();
+    sorted.sort_by(f64::total_cmp);
+    assert!(sorted[0] < sorted[11], "the designs' peaks differ");
+    design.motor.peak_torque = 0.5 * (sorted[5] + sorted[6]);
+    design.motor.continuous_torque = design.motor.continuous_torque.min(design.motor.peak_torque);
+    let ranked = check_and_rank(&design, designs);
+    let first_fail = ranked.iter().position(|c| !c.passes()).expect("some fail");
+    assert!(first_fail > 0, "some pass");
+    assert!(ranked[first_fail..].iter().all(|c| !c.passes()));
+    for group in [&ranked[..first_fail], &ranked[first_fail..]] {
+        for w in group.windows(2) {
+            assert!(w[0].design.assessment.objective_nm <= w[1].design.assessment.objective_nm);
+        }
+    }
+    let failing = ranked[first_fail].dynamics.as_ref().unwrap();
+    assert!(failing.peak_motor_torque_nm > design.motor.peak_torque);
+    assert!(
+        failing.violations.iter().any(|v| v.contains("peak_torque")),
+        "{:?}",
+        failing.violations
+    );
+}
+
+/// One sweep writes its whole story: the JSON schema of the issue, the CSV, the report and the
+/// plots (valid PNG and SVG files), into the folder given.
+#[test]
+fn sweep_writes_json_csv_report_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = bin()
+        .args([
+            "sweep",
+            repo_file("designs/cambera2018.toml").to_str().unwrap(),
+            "--top",
+            "4",
+            "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("ranked.json")).unwrap()).unwrap();
+    let designs = json["designs"].as_array().unwrap();
+    assert_eq!(designs.len(), 4);
+    for (i, d) in designs.iter().enumerate() {
+        assert_eq!(d["rank"], i + 1);
+        for k in [
+            "stiffness_total_n_per_m",
+            "l1_m",
+            "l_s_m",
+            "pre_extension_m",
+            "worst_residual_nm",
+            "worst_theta_m_deg",
+            "reduction_at_180deg_percent",
+            "extension_used_percent",
+            "load_used_percent",
+            "rod_height_m",
+            "extension_at_180deg_m",
+            "peak_motor_torque_nm",
+            "rms_motor_torque_nm",
+            "tip_vibration_pp_mm",
+        ] {
+            assert!(d[k].is_f64(), "designs[{i}].{k}");
+        }
+        for k in ["vendor", "part_number"] {
+            assert!(d[k].is_string(), "designs[{i}].{k}");
+        }
+        assert!(d["springs_per_side"].is_u64() && d["sides"] == 2);
+        assert!(d["passes_limits"].is_boolean());
+        let by_payload = d["residual_by_payload"].as_array().unwrap();
+        assert_eq!(by_payload.len(), 3);
+        assert!(by_payload
+            .iter()
+            .all(|p| p["mass_kg"].is_f64() && p["worst_residual_nm"].is_f64()));
+    }
+    for k in [
+        "slack",
+        "over_extension",
+        "over_load",
+        "rod_height",
+        "no_convergence",
+    ] {
+        assert!(json["pruned"][k].is_u64(), "pruned.{k}");
+    }
+    assert!(json["ideal_reference"]["stiffness_total_n_per_m"].is_f64());
+    let csv = std::fs::read_to_string(dir.path().join("ranked.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5);
+    assert!(csv.lines().next().unwrap().contains("worst_residual_nm"));
+    for png in [
+        "residual_torque.png",
+        "tradeoff.png",
+        "simulation_rank1.png",
+    ] {
+        let bytes = std::fs::read(dir.path().join(png)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{png}");
+        assert!(bytes.len() > 10_000, "{png} is suspiciously small");
+    }
+    for svg in ["residual_torque.svg", "tradeoff.svg"] {
+        let text = std::fs::read_to_string(dir.path().join(svg)).unwrap();
+        assert!(
+            text.contains("<svg") && text.trim_end().ends_with("</svg>"),
+            "{svg}"
+        );
+    }
+    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    for needle in [
+        "## Ranked designs",
+        "## Dynamic check",
+        "## Pruning",
+        "](residual_torque.png)",
+        "](tradeoff.png)",
+    ] {
+        assert!(report.contains(needle), "report.md lacks {needle}");
+    }
+}
