@@ -5,6 +5,7 @@
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
+use rayon::prelude::*;
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -95,24 +96,44 @@ impl Catalog {
     }
 
     /// Parse and validate every record; never fails on a single bad record.
+    ///
+    /// A plain catalog (only `[[spring]]` tables, no multi-line strings) is parsed one record at
+    /// a time, in parallel: toml's whole-document form costs ~15× the file in memory, which a
+    /// 100,000-spring catalog cannot afford. Anything else is parsed as one document.
     pub fn from_source(src: &TomlSource) -> Result<Catalog, Error> {
-        let raw: RawCatalog = src.parse()?;
-        if raw.spring.len() > MAX_RECORDS {
-            return Err(src
-                .error(
-                    "spring",
-                    format!(
-                        "{} records, over the limit of {MAX_RECORDS}",
-                        raw.spring.len()
-                    ),
-                )
-                .into());
-        }
-        let mut parts = Vec::with_capacity(raw.spring.len());
+        // (header offset, validated record); parse and validate fused so that the raw
+        // records never all exist at once.
+        let validated: Vec<(usize, Result<SpringPart, InputError>)> = match split_records(&src.text)
+        {
+            Some(chunks) => {
+                check_count(src, chunks.len())?;
+                chunks
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, c)| {
+                        let rec = src.parse_at::<RawSpring>(c.body.clone())?;
+                        Ok((c.header, validate(src, i, &rec, c.header, c.body.start)))
+                    })
+                    .collect::<Result<_, Error>>()?
+            }
+            None => {
+                let raw: RawCatalog = src.parse()?;
+                check_count(src, raw.spring.len())?;
+                raw.spring
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, r)| {
+                        let header = r.span().start;
+                        (header, validate(src, i, r.get_ref(), header, 0))
+                    })
+                    .collect()
+            }
+        };
+        let mut parts = Vec::with_capacity(validated.len());
         let mut problems = Vec::new();
-        let mut seen: HashSet<(String, String)> = HashSet::with_capacity(raw.spring.len());
-        for (i, rec) in raw.spring.iter().enumerate() {
-            match validate(src, i, rec) {
+        let mut seen: HashSet<(String, String)> = HashSet::with_capacity(validated.len());
+        for (i, (at, result)) in validated.into_iter().enumerate() {
+            match result {
                 Ok(part) => {
                     if seen.insert((part.vendor.clone(), part.part_number.clone())) {
                         parts.push(part);
@@ -126,7 +147,7 @@ impl Catalog {
                                     part.part_number, part.vendor
                                 ),
                             )
-                            .at(Some(src.location(rec.span().start..rec.span().start))),
+                            .at(Some(src.location(at..at))),
                         );
                     }
                 }
@@ -148,9 +169,62 @@ impl Catalog {
     }
 }
 
-fn validate(src: &TomlSource, i: usize, rec: &S<RawSpring>) -> Result<SpringPart, InputError> {
-    let r = rec.get_ref();
-    let header_span = rec.span().start..rec.span().start;
+fn check_count(src: &TomlSource, n: usize) -> Result<(), Error> {
+    if n > MAX_RECORDS {
+        return Err(src
+            .error(
+                "spring",
+                format!("{n} records, over the limit of {MAX_RECORDS}"),
+            )
+            .into());
+    }
+    Ok(())
+}
+
+/// One `[[spring]]` record of a plain catalog: where its header is and where its keys are.
+struct Chunk {
+    header: usize,
+    body: std::ops::Range<usize>,
+}
+
+/// The records of a plain catalog, or `None` when the file needs a whole-document parse: a
+/// multi-line string, another table, or a key before the first record.
+fn split_records(text: &str) -> Option<Vec<Chunk>> {
+    if text.contains("\"\"\"") || text.contains("'''") {
+        return None;
+    }
+    let mut chunks: Vec<Chunk> = Vec::new();
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let t = line.trim();
+        let end = offset + line.len();
+        if t == "[[spring]]" {
+            if let Some(last) = chunks.last_mut() {
+                last.body.end = offset;
+            }
+            chunks.push(Chunk {
+                header: offset + (line.len() - line.trim_start().len()),
+                body: end..text.len(),
+            });
+        } else if t.starts_with('[') || (chunks.is_empty() && !t.is_empty() && !t.starts_with('#'))
+        {
+            return None;
+        }
+        offset = end;
+    }
+    Some(chunks)
+}
+
+/// Validate one record. `header` is the byte offset of its `[[spring]]`, `offset` that of the
+/// text its spans are relative to.
+fn validate(
+    src: &TomlSource,
+    i: usize,
+    r: &RawSpring,
+    header: usize,
+    offset: usize,
+) -> Result<SpringPart, InputError> {
+    let header_span = header..header;
     let part_number = r
         .part_number
         .as_ref()
@@ -159,7 +233,8 @@ fn validate(src: &TomlSource, i: usize, rec: &S<RawSpring>) -> Result<SpringPart
         .clone()
         .unwrap_or_else(|| format!("record {}", i + 1));
     let err_at = |key: &str, span: Option<std::ops::Range<usize>>, msg: String| {
-        let loc = src.location(span.unwrap_or(header_span.clone()));
+        let loc =
+            src.location(span.map_or(header_span.clone(), |s| s.start + offset..s.end + offset));
         InputError::new(
             &src.path,
             format!("spring[{i}].{key}"),

@@ -76,11 +76,22 @@ impl TomlSource {
         toml::from_str(&self.text).map_err(|e| self.toml_error(&e).into())
     }
 
+    /// Deserialize the part `range` of the file (its spans are relative to `range.start`).
+    pub fn parse_at<T: DeserializeOwned>(&self, range: std::ops::Range<usize>) -> Result<T, Error> {
+        toml::from_str(&self.text[range.clone()])
+            .map_err(|e| self.toml_error_at(&e, range.start).into())
+    }
+
     fn toml_error(&self, e: &toml::de::Error) -> InputError {
+        self.toml_error_at(e, 0)
+    }
+
+    fn toml_error_at(&self, e: &toml::de::Error, offset: usize) -> InputError {
         let message = e.message().trim().replace('\n', "; ");
         let Some(span) = e.span() else {
             return InputError::new(&self.path, "", message);
         };
+        let span = span.start + offset..span.end + offset;
         let mut key = self.key_at(span.start);
         // "missing field `x`" points at the table that lacks it.
         if let Some(field) = backticked(&message, "missing field") {

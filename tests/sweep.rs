@@ -374,3 +374,54 @@ fn sweep_writes_json_csv_report_and_plots() {
         assert!(report.contains(needle), "report.md lacks {needle}");
     }
 }
+
+/// Ctrl-C stops a sweep cleanly: exit code 130, a message, and the previous results intact.
+#[test]
+fn ctrl_c_stops_a_sweep_and_keeps_earlier_results() {
+    let dir = tempfile::tempdir().unwrap();
+    // A catalog big enough that the sweep runs for many seconds.
+    let mut text = String::new();
+    for i in 0..40_000 {
+        let rate = 200.0 + (i % 997) as f64;
+        text += &format!(
+            "[[spring]]\nvendor = \"S\"\npart_number = \"P{i}\"\nrate_n_per_m = {rate}\ninitial_tension_n = 5.0\nfree_length_m = 0.2\nmax_extension_m = 0.8\nmax_load_n = 300.0\n"
+        );
+    }
+    let catalog = dir.path().join("big.toml");
+    std::fs::write(&catalog, text).unwrap();
+    let out_dir = dir.path().join("out");
+    std::fs::create_dir(&out_dir).unwrap();
+    std::fs::write(out_dir.join("ranked.json"), "previous results").unwrap();
+    let child = bin()
+        .args([
+            "sweep",
+            repo_file("designs/cambera2018.toml").to_str().unwrap(),
+            "--catalog",
+        ])
+        .arg(&catalog)
+        .arg("--out")
+        .arg(&out_dir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1000));
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    assert_eq!(
+        std::fs::read_to_string(out_dir.join("ranked.json")).unwrap(),
+        "previous results"
+    );
+    let leftovers: Vec<_> = std::fs::read_dir(&out_dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(leftovers.len(), 1, "{leftovers:?}");
+}
