@@ -5,26 +5,20 @@ use std::f64::consts::PI;
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use gravcomp::model::{Arm, Link, PoseGrid, Spring};
+use gravcomp::design::Design;
+use gravcomp::model::{Arm, PoseGrid, Spring};
 
+/// The paper's arm with 2.13 kg and its compensator, from the shipped design file.
 fn arm() -> Arm {
-    let link = Link {
-        length: 2.02,
-        flexural_rigidity: 841.78,
-        mass: 0.27,
-        m_la1: 0.117,
-        m_la2: 0.032,
-        m_lg1: 0.137,
-        m_lg2: 0.080,
-        l1_ref: 0.250,
-    };
-    let spring = Spring {
-        stiffness: 597.8,
-        l1: 0.250,
-        l_s: 0.297,
-        pre_extension: 0.0,
-    };
-    Arm::new(&link, 9.81, 2.13, spring)
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("designs/cambera2018.toml");
+    let design = Design::load(&path).expect("the shipped design file");
+    let spring = design.resolve_fixed(None).expect("an ideal spring").spring;
+    Arm::new(
+        &design.link,
+        design.gravity,
+        design.tuned_payload().mass,
+        spring,
+    )
 }
 
 fn benches(c: &mut Criterion) {

@@ -2,12 +2,12 @@
 //! check each design with the flexible lumped-mass model before anyone buys a spring.
 //!
 //! The modules are layered, each depending only on those listed before it:
-//! [`error`] → [`output`] (atomic files) → [`plots`] (drawing over plain data) → [`model`] (the
-//! physics of MODEL.md) → [`mechanism`] (real springs) → [`tomlfile`], [`catalog`], [`design`]
-//! (the input files) → [`evaluate`] (statics reports), [`dynamics`] (trajectories, simulation,
-//! the dynamic check, validation) → [`search`] (the sweep) → [`report`] (tables, JSON, CSV) →
-//! [`cli`] (a thin command line; `dynamics::commands` holds its `simulate` and `validate`
-//! handlers).
+//! [`error`] → [`output`] (atomic files, JSON) → [`plots`] (drawing over plain data) →
+//! [`model`] (the physics of MODEL.md) → [`mechanism`] (real springs) → [`tomlfile`],
+//! [`catalog`], [`design`] (the input files) → [`evaluate`] (statics reports) → [`search`] (the
+//! sweep), [`dynamics`] (trajectories, simulation, the dynamic check, validation) →
+//! [`ranking`] (the sweep's best designs through the dynamic check) → [`report`] (tables, JSON,
+//! CSV, report.md) → [`cli`] (a thin command line, one file per command).
 
 pub mod catalog;
 pub mod cli;

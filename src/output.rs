@@ -87,6 +87,28 @@ pub fn ensure_finite(what: &str, x: f64) -> Result<f64, Error> {
     }
 }
 
+/// Pretty JSON, refusing NaN and infinities (serde_json would write them as null).
+pub fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Error> {
+    let v = serde_json::to_value(value).map_err(|e| Error::Internal(e.to_string()))?;
+    fn check(v: &serde_json::Value, path: &str) -> Result<(), Error> {
+        match v {
+            serde_json::Value::Null => {
+                Err(Error::Internal(format!("{path} is not a finite number")))
+            }
+            serde_json::Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .try_for_each(|(i, x)| check(x, &format!("{path}[{i}]"))),
+            serde_json::Value::Object(o) => o
+                .iter()
+                .try_for_each(|(k, x)| check(x, &format!("{path}.{k}"))),
+            _ => Ok(()),
+        }
+    }
+    check(&v, "output")?;
+    serde_json::to_string_pretty(value).map_err(|e| Error::Internal(e.to_string()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -601,7 +601,7 @@ impl SweepOutputs {
             .collect();
         let refs: Vec<(&str, &str)> = files.iter().map(|(t, f)| (*t, f.as_str())).collect();
         Ok(SweepOutputs {
-            json: crate::cli::to_json(file)? + "\n",
+            json: crate::output::to_json(file)? + "\n",
             csv: ranked_csv(file)?,
             markdown: markdown(design, file, &refs),
             plots,

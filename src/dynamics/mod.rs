@@ -8,7 +8,6 @@
 //!   DOP853 stepping onto the output grid; motor torque eq (1) with MODEL.md's friction rule.
 //! - [`checks`]: one (compensator, payload, move) → [`DynamicCheck`]; the time-series CSV.
 //! - [`validate`]: the measured CSV, the simulation driven by its θm, the paper's fit.
-//! - [`commands`]: the `simulate` and `validate` commands.
 //!
 //! # API for the sweep
 //!
@@ -43,7 +42,6 @@
 //! validated design.
 
 pub mod checks;
-pub mod commands;
 pub mod simulate;
 pub mod trajectory;
 pub mod validate;

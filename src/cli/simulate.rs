@@ -4,36 +4,60 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::checks::{run_move, Compensator, DynamicCheck, MoveRun};
-use super::trajectory::profile_label;
-use super::validate::{render_validation, validate, Measured};
+use super::{catalog_path, fixed_compensator, print_stdout, Format, OutputArgs};
 use crate::catalog::Catalog;
-use crate::cli::{catalog_path, fixed_compensator, print_stdout, to_json, Format, OutputArgs};
 use crate::design::{Design, Payload, ResolvedCompensator};
+use crate::dynamics::checks::{run_move, Compensator, DynamicCheck, MoveRun};
+use crate::dynamics::trajectory::profile_label;
+use crate::dynamics::validate::{render_validation, validate, Measured};
 use crate::error::{Error, InputError};
 use crate::mechanism::{Mechanism, SpringCount};
+use crate::output::to_json;
 use crate::plots;
 
 /// Arguments of `gravcomp simulate`.
-#[derive(Debug, Clone)]
+#[derive(clap::Args, Debug, Clone)]
 pub struct SimulateArgs {
+    /// Design file (TOML).
     pub design: PathBuf,
+    /// Tip payload (kg); default: the tuned payload.
+    #[arg(long, value_name = "KG")]
     pub payload: Option<f64>,
+    /// Index of the design file's [[move]] (from 0).
+    #[arg(long = "move", value_name = "N", default_value_t = 0)]
     pub move_index: usize,
+    #[command(flatten)]
     pub output: OutputArgs,
+    /// What goes to stdout (the time series always goes to a CSV file).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
+    /// Spring catalog (default: the ranked.json's with --rank, else the design file's).
+    #[arg(long, value_name = "FILE")]
     pub catalog: Option<PathBuf>,
+    /// Simulate the design of this rank in a sweep's ranked.json instead of the design file's
+    /// compensator.
+    #[arg(long, value_name = "K")]
     pub rank: Option<usize>,
+    /// The sweep's ranked.json [default: ranked.json in the output folder].
+    #[arg(long, value_name = "FILE", requires = "rank")]
     pub ranked: Option<PathBuf>,
 }
 
 /// Arguments of `gravcomp validate`.
-#[derive(Debug, Clone)]
+#[derive(clap::Args, Debug, Clone)]
 pub struct ValidateArgs {
+    /// Design file (TOML).
     pub design: PathBuf,
+    /// Measured run: CSV with t_s, theta_m_deg and any of theta_t_deg, tip_x_m, tip_y_m,
+    /// gamma_coup_nm, gamma_a_nm.
     pub measured: PathBuf,
+    /// Tip payload (kg); default: the tuned payload.
+    #[arg(long, value_name = "KG")]
     pub payload: Option<f64>,
+    #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
+    /// Spring catalog; default: the design file's `catalog`.
+    #[arg(long, value_name = "FILE")]
     pub catalog: Option<PathBuf>,
 }
 
@@ -80,7 +104,7 @@ struct SimulateSummary<'a> {
     csv: String,
     plots: Vec<String>,
     rows: usize,
-    integrator: super::IntegrationStats,
+    integrator: crate::dynamics::IntegrationStats,
 }
 
 pub fn run_simulate(args: &SimulateArgs) -> Result<i32, Error> {
