@@ -83,6 +83,8 @@ pub struct SearchContext<'a> {
     pub design: &'a Design,
     /// The flexible objective on a coarse grid, for the refinement.
     pub coarse: Evaluator<'a>,
+    /// Its smooth counterpart (RMS, coarser grid): the first pass of a minimax refinement.
+    pub smooth: Evaluator<'a>,
     /// Poses of the convex stage.
     pub lp_grid: PoseGrid,
     pub rod: RodLimits,
@@ -106,6 +108,7 @@ impl<'a> SearchContext<'a> {
         SearchContext {
             design,
             coarse: Evaluator::new(design, grid.coarsened(5f64.to_radians()), objective),
+            smooth: Evaluator::new(design, grid.coarsened(10f64.to_radians()), Objective::Rms),
             lp_grid: grid.coarsened(10f64.to_radians()),
             rod: design.rod_limits(),
             objective,

@@ -5,10 +5,11 @@
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 
+use crate::design::Objective;
 use crate::mechanism::SpringRating;
 
 use super::candidate::{PreExtensionWindow, SearchContext, DEFLECTION_BUFFER};
-use super::objective::{rigid_rope_range, Geometry};
+use super::objective::{rigid_rope_range, Evaluator, Geometry};
 
 /// Added to the cost of points outside the bounds, per metre (or unit of s) outside (N·m).
 const PENALTY: f64 = 1e3;
@@ -28,6 +29,8 @@ struct Problem<'c, 'a> {
     ctx: &'c SearchContext<'a>,
     rating: SpringRating,
     stiffness: f64,
+    /// What this run minimises: the sweep's objective, or the smooth first pass.
+    evaluator: &'c Evaluator<'a>,
 }
 
 impl Problem<'_, '_> {
@@ -75,7 +78,7 @@ impl CostFunction for Problem<'_, '_> {
         let Some(g) = geometry else {
             return Ok(INFEASIBLE + penalty);
         };
-        Ok(match self.ctx.coarse.score(g.spring(self.stiffness)) {
+        Ok(match self.evaluator.score(g.spring(self.stiffness)) {
             Ok(score) => score.value + penalty,
             Err(_) => INFEASIBLE + penalty,
         })
@@ -95,14 +98,34 @@ pub fn refine(
         ctx,
         rating: *rating,
         stiffness,
+        evaluator: &ctx.coarse,
     };
-    let mut p = problem.encode(&start).to_vec();
-    let mut value = f64::INFINITY;
-    for scale in [1.0, 0.3] {
-        let (best, cost) = nelder_mead(&problem, &p, scale)?;
+    let mut starts = vec![problem.encode(&start).to_vec()];
+    if ctx.objective == Objective::Max {
+        // The minimax landscape is kinked; its smooth RMS counterpart leads the simplex into
+        // the right basin more often, so its optimum is a second start.
+        let smooth = Problem {
+            evaluator: &ctx.smooth,
+            ..problem
+        };
+        if let Some((p, _)) = nelder_mead(&smooth, &starts[0], 1.0) {
+            starts.push(p);
+        }
+    }
+    // A run from each start, then a restart with a fresh simplex from the best point (a
+    // restart guards against the simplex collapsing early).
+    let mut best: Option<(Vec<f64>, f64)> = None;
+    for start in starts {
+        if let Some((p, cost)) = nelder_mead(&problem, &start, 1.0) {
+            if best.as_ref().is_none_or(|(_, v)| cost < *v) {
+                best = Some((p, cost));
+            }
+        }
+    }
+    let (mut p, mut value) = best?;
+    if let Some((q, cost)) = nelder_mead(&problem, &p, 0.3) {
         if cost <= value {
-            p = best;
-            value = cost;
+            (p, value) = (q, cost);
         }
     }
     let (geometry, _) = problem.decode(&p);
