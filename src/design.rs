@@ -17,6 +17,10 @@ use crate::mechanism::{Mechanism, RodLimits, SpringCount};
 use crate::model::{Link, PoseGrid, Spring};
 use crate::tomlfile::{Checker, TomlSource};
 
+/// How far λ = l1/l may move from where the lumped masses were identified before outputs flag
+/// the design as extrapolated.
+pub const IDENTIFIED_LAMBDA_SPAN: f64 = 0.1;
+
 /// Pose grids larger than this are refused up front.
 pub const MAX_POSES: usize = 100_000;
 
@@ -397,9 +401,11 @@ impl Design {
             .expect("validated: one tuned payload")
     }
 
-    /// Is l1 far from where the lumped masses were identified? (MODEL.md: say so.)
+    /// Is l1 far from where the lumped masses were identified? (MODEL.md: say so.) Far means
+    /// λ moved by more than [`IDENTIFIED_LAMBDA_SPAN`]: the attachment-section masses are then
+    /// scaled by more than ~10 %, beyond what one identification supports.
     pub fn outside_identified_model(&self, l1: f64) -> bool {
-        (l1 - self.link.l1_ref).abs() > 0.25 * self.link.length
+        (l1 - self.link.l1_ref).abs() > IDENTIFIED_LAMBDA_SPAN * self.link.length
     }
 }
 

@@ -715,8 +715,9 @@ pub fn markdown(design: &Design, f: &RankedFile, plot_files: &[(&str, &str)]) ->
     s += "|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for d in &f.designs {
         s += &format!(
-            "| {} | {} | {} | {} | {:.1} | {:.3} | {:.3} | {:.1} | {:.4} | {:.0} | {:.2} | {:.1} | {:.1} | {:.3} | {:.1} |\n",
+            "| {}{} | {} | {} | {} | {:.1} | {:.3} | {:.3} | {:.1} | {:.4} | {:.0} | {:.2} | {:.1} | {:.1} | {:.3} | {:.1} |\n",
             d.rank,
+            if d.outside_identified_model { " *" } else { "" },
             d.vendor,
             d.part_number,
             d.springs_per_side,
@@ -732,6 +733,9 @@ pub fn markdown(design: &Design, f: &RankedFile, plot_files: &[(&str, &str)]) ->
             d.rod_height_m,
             d.extension_at_180deg_m * 1e3,
         );
+    }
+    if f.designs.iter().any(|d| d.outside_identified_model) {
+        s += "\n\\* l1 is far from where the lumped masses were identified: the model is extrapolated there.\n";
     }
     if let Some(i) = &f.ideal_reference {
         s += &format!(
