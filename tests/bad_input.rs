@@ -258,7 +258,14 @@ fn design_file_corpus() {
         };
         let path = dir.path().join("bad_design.toml");
         std::fs::write(&path, text).unwrap();
-        let out = bin().arg("evaluate").arg(&path).output().unwrap();
+        let out_dir = dir.path().join("out");
+        let out = bin()
+            .arg("evaluate")
+            .arg(&path)
+            .arg("--out")
+            .arg(&out_dir)
+            .output()
+            .unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(
             out.status.code(),
@@ -267,6 +274,11 @@ fn design_file_corpus() {
             case.name
         );
         check_first_line(&stderr, &path, case.key, case.has_line, case.name);
+        assert!(
+            !out_dir.exists(),
+            "{}: an output folder was created",
+            case.name
+        );
     }
 }
 
