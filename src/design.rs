@@ -112,6 +112,8 @@ struct RawSearch {
     rod_height_limit_m: S<f64>,
     hardware_allowance_m: S<f64>,
     slack_margin_m: Option<S<f64>>,
+    assembly_tolerance_m: Option<S<f64>>,
+    rate_tolerance_percent: Option<S<f64>>,
     objective: Option<S<String>>,
     top: Option<S<i64>>,
 }
@@ -313,6 +315,10 @@ pub struct SearchBounds {
     pub rod_height_limit: f64,
     pub hardware_allowance: f64,
     pub slack_margin: f64,
+    /// ± error on l1, l_s and e at assembly, for the tolerance check of ranked designs (m).
+    pub assembly_tolerance: f64,
+    /// ± error on the spring rate, for the same check (%).
+    pub rate_tolerance_percent: f64,
     pub objective: Objective,
     pub top: usize,
 }
@@ -742,6 +748,14 @@ fn validate_search(
         Some(v) => c.non_negative("search.slack_margin_m", v)?,
         None => 0.005,
     };
+    let assembly_tolerance = match &r.assembly_tolerance_m {
+        Some(v) => c.in_range("search.assembly_tolerance_m", v, 0.0, 0.05)?,
+        None => 0.001,
+    };
+    let rate_tolerance_percent = match &r.rate_tolerance_percent {
+        Some(v) => c.in_range("search.rate_tolerance_percent", v, 0.0, 50.0)?,
+        None => 10.0,
+    };
     let objective = match &r.objective {
         None => Objective::Max,
         Some(o) => match o.get_ref().as_str() {
@@ -768,6 +782,8 @@ fn validate_search(
         rod_height_limit,
         hardware_allowance,
         slack_margin,
+        assembly_tolerance,
+        rate_tolerance_percent,
         objective,
         top,
     })

@@ -1,11 +1,13 @@
 //! The final ranking: the sweep's best designs through the dynamic check (every payload × every
-//! move of the design file), then ordered so that designs that pass every limit come first.
+//! move of the design file) and the build-tolerance check, then ordered so that designs that
+//! pass every limit come first.
 
 use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::design::Design;
 use crate::dynamics::{dynamic_check, Compensator, DynamicCheck};
+use crate::search::tolerance::{tolerance, Tolerance};
 use crate::search::RankedDesign;
 
 /// One (payload, move) of a design's dynamic check.
@@ -58,6 +60,8 @@ impl DynamicSummary {
 pub struct CheckedDesign {
     pub design: RankedDesign,
     pub dynamics: Option<DynamicSummary>,
+    /// The build-tolerance check; `None` if the statics fail at a tolerance corner.
+    pub tolerance: Option<Tolerance>,
 }
 
 impl CheckedDesign {
@@ -97,9 +101,11 @@ pub fn check_and_rank(design: &Design, designs: Vec<RankedDesign>) -> Vec<Checke
         .into_par_iter()
         .map(|d| {
             let dynamics = check(design, &Compensator::Real(d.mechanism));
+            let tolerance = tolerance(design, &d.mechanism).ok();
             CheckedDesign {
                 design: d,
                 dynamics,
+                tolerance,
             }
         })
         .collect();

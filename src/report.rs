@@ -10,6 +10,7 @@ use crate::evaluate::evaluate;
 use crate::output::OutputDir;
 use crate::plots::{Rendered, ResidualPlot, Series, SeriesKind, TradeoffPlot, TradeoffPoint};
 use crate::ranking::{self, CheckedDesign, DynamicSummary, MoveCheck};
+use crate::search::tolerance::Tolerance;
 use crate::search::{pruned_summary, IdealDesign, PayloadResidual, PruneCounts, SweepResult};
 
 /// One ranked design, flat, as in `ranked.json` (`designs[]`).
@@ -59,6 +60,9 @@ pub struct DesignRow {
     pub violations: Vec<String>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub dynamic_checks: Vec<MoveCheck>,
+    /// Worst residual when built with the assembly and rate tolerances of the design file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<Tolerance>,
 }
 
 impl DesignRow {
@@ -102,6 +106,7 @@ impl DesignRow {
             passes_limits: c.passes(),
             violations: dy.map(|x| x.violations.clone()).unwrap_or_default(),
             dynamic_checks: dy.map(|x| x.checks.clone()).unwrap_or_default(),
+            tolerance: c.tolerance,
         }
     }
 }
@@ -328,6 +333,18 @@ const COLUMNS: &[Column] = &[
         cell: |d| format!("{:.0}", d.worst_theta_m_deg),
     },
     Column {
+        name: "tol",
+        unit: "(N·m)",
+        width: 6,
+        cell: |d| {
+            opt_fmt(
+                d.tolerance
+                    .map(|t| t.worst_residual_with_assembly_tolerance_nm),
+                3,
+            )
+        },
+    },
+    Column {
         name: "red@180",
         unit: "(%)",
         width: 7,
@@ -439,6 +456,7 @@ pub fn ranked_table(f: &RankedFile) -> String {
             format!("{:.1}", i.pre_extension_m * 1e3),
             format!("{:.4}", i.worst_residual_nm),
             format!("{:.0}", i.worst_theta_m_deg),
+            "-".into(),
             format!("{:.2}", i.reduction_at_180deg_percent),
             "-".into(),
             "-".into(),
@@ -620,6 +638,38 @@ impl SweepOutputs {
     }
 }
 
+/// The build-tolerance part of `report.md`.
+fn tolerance_section(f: &RankedFile) -> String {
+    let rows: Vec<String> = f
+        .designs
+        .iter()
+        .filter_map(|d| {
+            let t = d.tolerance?;
+            Some(format!(
+                "| {} | {:.4} | {:.4} | {:.4} |\n",
+                d.rank,
+                d.worst_residual_nm,
+                t.worst_residual_with_assembly_tolerance_nm,
+                t.worst_residual_with_rate_tolerance_nm
+            ))
+        })
+        .collect();
+    let Some(t) = f.designs.iter().find_map(|d| d.tolerance) else {
+        return String::new();
+    };
+    format!(
+        "\n## Build tolerance\n\nThe worst residual (objective) when l1, l_s and e are each off by ±{} mm (the worst of the 8 \
+         corners), and when the spring rate is off by ±{} % with nothing re-tuned. A residual far above the nominal one \
+         means the compensator must be tuned at assembly (adjust the rope length until Γcoup at 180° is zero).\n\n\
+         | rank | nominal (N·m) | ±{} mm assembly (N·m) | ±{} % rate (N·m) |\n|---:|---:|---:|---:|\n{}",
+        t.assembly_tolerance_m * 1e3,
+        t.rate_tolerance_percent,
+        t.assembly_tolerance_m * 1e3,
+        t.rate_tolerance_percent,
+        rows.concat()
+    )
+}
+
 /// The dynamic-check part of `report.md`: one row per design × payload × move.
 fn dynamics_section(f: &RankedFile) -> String {
     if f.designs.iter().all(|d| d.dynamic_checks.is_empty()) {
@@ -758,6 +808,7 @@ pub fn markdown(design: &Design, f: &RankedFile, plot_files: &[(&str, &str)]) ->
             );
         }
     }
+    s += &tolerance_section(f);
     s += &dynamics_section(f);
     s += &format!("\n## Pruning\n\n{}\n", pruned_summary(&f.pruned));
     if !plot_files.is_empty() {

@@ -425,3 +425,24 @@ fn ctrl_c_stops_a_sweep_and_keeps_earlier_results() {
         .collect();
     assert_eq!(leftovers.len(), 1, "{leftovers:?}");
 }
+
+/// The tolerance check with zero tolerances returns the nominal objective, and a real tolerance
+/// can only make the worst corner worse.
+#[test]
+fn tolerance_check_reduces_to_the_nominal_design() {
+    use gravcomp::search::{assess, tolerance::tolerance};
+    let mut design = cambera();
+    let catalog = Catalog::load(design.catalog.as_ref().unwrap(), false).unwrap();
+    let best = run(&design, &catalog, 1).designs.remove(0);
+    let nominal = assess(&design, best.mechanism.spring(), design.search.objective)
+        .unwrap()
+        .objective_nm;
+    let t = tolerance(&design, &best.mechanism).unwrap();
+    assert!(t.worst_residual_with_assembly_tolerance_nm >= nominal);
+    assert!(t.worst_residual_with_rate_tolerance_nm >= nominal);
+    design.search.assembly_tolerance = 0.0;
+    design.search.rate_tolerance_percent = 0.0;
+    let t0 = tolerance(&design, &best.mechanism).unwrap();
+    assert!((t0.worst_residual_with_assembly_tolerance_nm - nominal).abs() < 1e-12);
+    assert!((t0.worst_residual_with_rate_tolerance_nm - nominal).abs() < 1e-12);
+}

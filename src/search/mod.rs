@@ -12,6 +12,7 @@ pub mod convex;
 pub mod ideal;
 pub mod objective;
 pub mod refine;
+pub mod tolerance;
 
 use std::cmp::Ordering;
 
