@@ -216,6 +216,8 @@ pub fn ranked_csv(f: &RankedFile) -> Result<String, Error> {
         "rms_motor_torque_nm",
         "tip_vibration_pp_mm",
         "passes_limits",
+        "worst_residual_with_assembly_tolerance_nm",
+        "worst_residual_with_rate_tolerance_nm",
     ]
     .map(String::from)
     .to_vec();
@@ -251,6 +253,8 @@ pub fn ranked_csv(f: &RankedFile) -> Result<String, Error> {
             opt(d.rms_motor_torque_nm),
             opt(d.tip_vibration_pp_mm),
             d.passes_limits.to_string(),
+            opt(d.tolerance.map(|t| t.worst_residual_with_assembly_tolerance_nm)),
+            opt(d.tolerance.map(|t| t.worst_residual_with_rate_tolerance_nm)),
         ];
         row.extend(
             d.residual_by_payload
