@@ -253,7 +253,9 @@ pub fn ranked_csv(f: &RankedFile) -> Result<String, Error> {
             opt(d.rms_motor_torque_nm),
             opt(d.tip_vibration_pp_mm),
             d.passes_limits.to_string(),
-            opt(d.tolerance.map(|t| t.worst_residual_with_assembly_tolerance_nm)),
+            opt(d
+                .tolerance
+                .map(|t| t.worst_residual_with_assembly_tolerance_nm)),
             opt(d.tolerance.map(|t| t.worst_residual_with_rate_tolerance_nm)),
         ];
         row.extend(

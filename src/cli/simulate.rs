@@ -23,7 +23,7 @@ pub struct SimulateArgs {
     /// Tip payload (kg); default: the tuned payload.
     #[arg(long, value_name = "KG")]
     pub payload: Option<f64>,
-    /// Index of the design file's [[move]] (from 0).
+    /// Index of the design file's `[[move]]` (from 0).
     #[arg(long = "move", value_name = "N", default_value_t = 0)]
     pub move_index: usize,
     #[command(flatten)]

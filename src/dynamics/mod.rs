@@ -4,7 +4,7 @@
 //!
 //! - [`trajectory`]: θm(t) for a design file's `[[move]]` — degree-7 rest-to-rest (default),
 //!   quintic, snap-limited (Lambrechts et al. 2005) — then the hold.
-//! - [`simulate`]: the link ODE, the implicit loop solved at every RHS evaluation, adaptive
+//! - [`simulate`](mod@simulate): the link ODE, the implicit loop solved at every RHS evaluation, adaptive
 //!   DOP853 stepping onto the output grid; motor torque eq (1) with MODEL.md's friction rule.
 //! - [`checks`]: one (compensator, payload, move) → [`DynamicCheck`]; the time-series CSV.
 //! - [`validate`]: the measured CSV, the simulation driven by its θm, the paper's fit.
