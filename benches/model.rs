@@ -36,7 +36,14 @@ fn benches(c: &mut Criterion) {
     let grid = PoseGrid::from_degrees(90.0, 270.0, 1.0);
     c.bench_function(
         "pose range 90°–270° by 1° (181 warm-started solves)",
-        |b| b.iter(|| real.sweep_poses(black_box(&grid)).unwrap()),
+        |b| {
+            b.iter(|| {
+                let mut worst: f64 = 0.0;
+                real.for_each_static(black_box(&grid), |s| worst = worst.max(s.gamma_coup.abs()))
+                    .unwrap();
+                worst
+            })
+        },
     );
     c.bench_function("dynamic loop solve (θt given)", |b| {
         b.iter(|| {

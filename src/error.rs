@@ -28,14 +28,6 @@ pub struct Location {
 }
 
 impl Location {
-    /// Line and column (1-based) of a byte span in `src`.
-    pub fn from_span(src: &str, span: std::ops::Range<usize>) -> Location {
-        let start = span.start.min(src.len());
-        let line_start = src[..start].rfind('\n').map_or(0, |i| i + 1);
-        let line = src[..start].matches('\n').count() + 1;
-        Location::in_line(src, line_start, line, span)
-    }
-
     /// The location of `span` given where its line starts and its number.
     pub fn in_line(
         src: &str,
@@ -162,7 +154,7 @@ mod tests {
     #[test]
     fn location_of_span_is_one_based_and_names_the_line() {
         let src = "a = 1\nbb = 22\n";
-        let loc = Location::from_span(src, 11..13);
+        let loc = Location::in_line(src, 6, 2, 11..13);
         assert_eq!((loc.line, loc.column, loc.width), (2, 6, 2));
         assert_eq!(loc.text, "bb = 22");
     }
@@ -171,7 +163,7 @@ mod tests {
     fn first_line_names_file_line_key() {
         let src = "x = -1\n";
         let e = InputError::new(Path::new("d.toml"), "x", "must be > 0")
-            .at(Some(Location::from_span(src, 4..6)));
+            .at(Some(Location::in_line(src, 0, 1, 4..6)));
         let text = e.to_string();
         assert_eq!(text.lines().next().unwrap(), "d.toml:1:5: x: must be > 0");
         assert!(text.lines().last().unwrap().ends_with("    ^^"));

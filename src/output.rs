@@ -78,15 +78,6 @@ impl OutputDir {
     }
 }
 
-/// Fail loudly rather than print a number we cannot stand behind.
-pub fn ensure_finite(what: &str, x: f64) -> Result<f64, Error> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(Error::Internal(format!("{what} is not finite ({x})")))
-    }
-}
-
 /// Pretty JSON, refusing NaN and infinities (serde_json would write them as null).
 pub fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Error> {
     let v = serde_json::to_value(value).map_err(|e| Error::Internal(e.to_string()))?;

@@ -11,4 +11,4 @@ pub use arm::{Arm, Link, LumpedMasses};
 pub use estimators::Estimate;
 pub use loop_solve::{LoopState, NoConvergence};
 pub use spring::Spring;
-pub use statics::{PoseGrid, PoseSweep};
+pub use statics::PoseGrid;

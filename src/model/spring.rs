@@ -36,12 +36,6 @@ impl Spring {
             .sqrt()
     }
 
-    /// Total rope tension K (d + e) (N).
-    #[inline]
-    pub fn tension(&self, theta_a: f64) -> f64 {
-        self.stiffness * (self.length_ab(theta_a) + self.pre_extension)
-    }
-
     /// F_eff and ∂F_eff/∂θa at (θm, θa).
     ///
     /// F_eff = K (1 + e/d) (λ l sin(θm − θa) + l_s cos θm): eq (5) times the real mechanism's

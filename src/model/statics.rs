@@ -1,5 +1,5 @@
-//! Statics over a pose range: the residual coupling torque, its worst value and where it occurs,
-//! and the rope length range that the real springs must accommodate (MODEL.md, "Statics").
+//! Statics over a pose range (MODEL.md, "Statics"): the pose grid and the warm-started sweep
+//! of static equilibria that every residual-torque evaluation is built on.
 
 use super::arm::Arm;
 use super::loop_solve::{LoopState, NoConvergence};
@@ -33,6 +33,7 @@ impl PoseGrid {
         }
     }
 
+    /// Never: a grid always holds its start.
     pub fn is_empty(&self) -> bool {
         false
     }
@@ -56,22 +57,6 @@ impl PoseGrid {
     }
 }
 
-/// The static coupling torque and the rope over a pose grid.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PoseSweep {
-    /// max |Γcoup| (N·m).
-    pub worst_abs: f64,
-    /// Signed Γcoup at the worst pose (N·m).
-    pub worst_signed: f64,
-    /// θm of the worst pose (rad).
-    pub worst_theta_m: f64,
-    /// RMS of Γcoup over the grid (N·m).
-    pub rms: f64,
-    /// Shortest and longest |AB| over the grid, deflection included (m).
-    pub rope_min: f64,
-    pub rope_max: f64,
-}
-
 impl Arm {
     /// Solve the statics at every pose, warm-starting each from the previous deflection.
     /// Calls `visit` with each state; allocation-free.
@@ -88,35 +73,6 @@ impl Arm {
             visit(&s);
         }
         Ok(())
-    }
-
-    /// Worst and RMS residual plus the rope range over the grid.
-    pub fn sweep_poses(&self, grid: &PoseGrid) -> Result<PoseSweep, NoConvergence> {
-        let mut out = PoseSweep {
-            worst_abs: -1.0,
-            worst_signed: 0.0,
-            worst_theta_m: grid.start,
-            rms: 0.0,
-            rope_min: f64::INFINITY,
-            rope_max: f64::NEG_INFINITY,
-        };
-        let mut sum_sq = 0.0;
-        let mut n = 0usize;
-        self.for_each_static(grid, |s| {
-            let g = s.gamma_coup;
-            if g.abs() > out.worst_abs {
-                out.worst_abs = g.abs();
-                out.worst_signed = g;
-                out.worst_theta_m = s.theta_m;
-            }
-            sum_sq += g * g;
-            n += 1;
-            let d = self.spring.length_ab(s.theta_a);
-            out.rope_min = out.rope_min.min(d);
-            out.rope_max = out.rope_max.max(d);
-        })?;
-        out.rms = (sum_sq / n as f64).sqrt();
-        Ok(out)
     }
 }
 

@@ -130,10 +130,8 @@ pub fn refine(
     }
     let (geometry, _) = problem.decode(&p);
     let geometry = geometry?;
-    (value < INFINITY_COST).then_some(Refinement { geometry, value })
+    (value < INFEASIBLE).then_some(Refinement { geometry, value })
 }
-
-const INFINITY_COST: f64 = INFEASIBLE;
 
 /// One Nelder–Mead run from `p0` with an initial simplex of `scale` × (3 cm, 3 cm, 0.2).
 fn nelder_mead(problem: &Problem, p0: &[f64], scale: f64) -> Option<(Vec<f64>, f64)> {
