@@ -9,7 +9,8 @@ use crate::dynamics::{dynamic_check, DynamicCheck, DynamicSetup, Move};
 use crate::materials::MaterialTable;
 use crate::mechanism::{Compensator, Limit, Violation};
 use crate::platform::PoseGrid;
-use crate::search::tolerance::{tolerance, BuildTolerances, Tolerance};
+use crate::search::tolerance::{tolerance, Tolerance};
+use crate::search::tuning::Tolerances;
 use crate::search::{Objective, RankedDesign};
 use crate::spring_life::{self, SpringStress, StrengthLimits};
 
@@ -25,7 +26,7 @@ pub struct RankingSetup<'a> {
     /// The run's objective (the tolerance check scores with it).
     pub objective: Objective,
     /// The tolerances of the build check.
-    pub tolerances: BuildTolerances,
+    pub tolerances: Tolerances,
     /// The spring-wire materials.
     pub materials: &'a MaterialTable,
     /// What the springs must withstand.
@@ -128,6 +129,7 @@ impl CheckedDesign {
     pub fn passes(&self) -> bool {
         self.dynamics.as_ref().is_none_or(|d| d.passes_limits)
             && self.strength_violations.is_empty()
+            && self.design.robustness.as_ref().is_none_or(|r| r.robust)
     }
 }
 

@@ -65,7 +65,7 @@ use crate::mechanism::{Compensator, RodLimits};
 use crate::model::{Arm, Spring};
 use crate::platform::{IdentifiedMasses, Link, Motor, Payload, Platform, PoseRange};
 use crate::ranking::{check, check_and_rank, CheckedDesign, DynamicSummary, RankingSetup};
-use crate::search::tolerance::BuildTolerances;
+use crate::search::tuning::{Adjustment, Tolerances};
 use crate::search::{
     sweep, Cancelled, Hooks, SearchBounds, SearchConfig, SearchProblem, SweepResult,
 };
@@ -124,8 +124,10 @@ pub struct Study {
     pub rod: RodLimits,
     /// How the search works.
     pub search: SearchConfig,
-    /// Tolerances of the build check of ranked designs.
-    pub tolerances: BuildTolerances,
+    /// Tolerances of the springs and of assembly (`[tolerances]`).
+    pub tolerances: Tolerances,
+    /// What the builder can adjust after assembly (`[adjustment]`).
+    pub adjustment: Adjustment,
     /// The spring catalog (empty when the command needs none).
     pub catalog: Catalog,
     /// Moves of the dynamic check.
@@ -203,7 +205,11 @@ impl Study {
                 slack_margin: 0.005,
             },
             search: SearchConfig::default(),
-            tolerances: BuildTolerances::default(),
+            tolerances: Tolerances::default(),
+            adjustment: Adjustment {
+                guide_range_m: 0.02,
+                ..Adjustment::default()
+            },
             catalog: Catalog::default(),
             moves: vec![Move {
                 from: 180f64.to_radians(),
@@ -345,6 +351,8 @@ pub fn run_sweep(study: &Study, hooks: &Hooks) -> Result<SweepReport, Cancelled>
         config: &study.search,
         materials: &study.materials,
         strength: study.strength,
+        tolerances: study.tolerances,
+        adjustment: study.adjustment,
     };
     let result = sweep(&problem, &study.catalog, hooks)?;
     let dynamics = study.dynamic_setup();

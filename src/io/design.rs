@@ -25,7 +25,8 @@ use crate::platform::geometry::{
     Beam, GeometryError, LinkGeometry, Material, NamedMaterial, PointMass, Section,
 };
 use crate::platform::{IdentifiedMasses, Link, Motor, Payload, Platform, PoseRange};
-use crate::search::tolerance::BuildTolerances;
+use crate::search::tuning::{Adjustment, Tolerances};
+use crate::search::RankBy;
 use crate::search::{Objective, SearchBounds, SearchConfig};
 use crate::spring_life::StrengthLimits;
 use crate::study::{FixedCompensator, OutputOptions, Study};
@@ -52,6 +53,26 @@ struct RawDesign {
     moves: Vec<RawMove>,
     simulation: Option<RawSimulation>,
     duty: Option<RawDuty>,
+    tolerances: Option<RawTolerances>,
+    adjustment: Option<RawAdjustment>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTolerances {
+    rate_percent: Option<S<f64>>,
+    initial_tension_percent: Option<S<f64>>,
+    free_length_percent: Option<S<f64>>,
+    position_m: Option<S<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawAdjustment {
+    rope_range_m: Option<S<f64>>,
+    rope_step_m: Option<S<f64>>,
+    guide_range_m: Option<S<f64>>,
+    guide_step_m: Option<S<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -153,6 +174,9 @@ struct RawSearch {
     top: Option<S<i64>>,
     min_static_safety_factor: Option<S<f64>>,
     min_fatigue_safety_factor: Option<S<f64>>,
+    rank_by: Option<S<String>>,
+    target_residual_nm: Option<S<f64>>,
+    yield_builds: Option<S<i64>>,
 }
 
 #[derive(Deserialize)]
@@ -204,8 +228,10 @@ struct CompensatorSpec {
 struct SearchSpec {
     bounds: SearchBounds,
     rod: RodLimits,
-    tolerances: BuildTolerances,
     objective: Objective,
+    rank_by: RankBy,
+    target_residual_nm: Option<f64>,
+    yield_builds: usize,
     top: usize,
     min_static_safety_factor: Option<f64>,
     min_fatigue_safety_factor: Option<f64>,
@@ -227,8 +253,10 @@ impl SearchSpec {
                 hardware_allowance: 0.0,
                 slack_margin: 0.005,
             },
-            tolerances: BuildTolerances::default(),
             objective: Objective::Max,
+            rank_by: RankBy::default(),
+            target_residual_nm: None,
+            yield_builds: SearchConfig::default().yield_builds,
             top: 20,
             min_static_safety_factor: None,
             min_fatigue_safety_factor: None,
@@ -254,6 +282,8 @@ struct DesignFile {
     strength: StrengthLimits,
     /// Index into the built-in material table.
     fallback_material: Option<usize>,
+    tolerances: Tolerances,
+    adjustment: Adjustment,
 }
 
 /// Which catalog a command needs.
@@ -284,6 +314,8 @@ pub struct Overrides {
     pub no_plots: bool,
     /// `--force`: write into a folder holding another design file's results.
     pub force: bool,
+    /// `--rank-by`.
+    pub rank_by: Option<RankBy>,
 }
 
 impl Default for Overrides {
@@ -297,6 +329,7 @@ impl Default for Overrides {
             out: None,
             no_plots: false,
             force: false,
+            rank_by: None,
         }
     }
 }
@@ -390,6 +423,9 @@ fn resolve(path: &Path, file: DesignFile, o: &Overrides) -> Result<Study, Error>
     let search = SearchConfig {
         objective: o.objective.unwrap_or(search_spec.objective),
         top,
+        rank_by: o.rank_by.unwrap_or(search_spec.rank_by),
+        target_residual_nm: search_spec.target_residual_nm,
+        yield_builds: search_spec.yield_builds,
         ..SearchConfig::default()
     };
     let output = OutputOptions {
@@ -411,7 +447,8 @@ fn resolve(path: &Path, file: DesignFile, o: &Overrides) -> Result<Study, Error>
         bounds: search_spec.bounds,
         rod: search_spec.rod,
         search,
-        tolerances: search_spec.tolerances,
+        tolerances: file.tolerances,
+        adjustment: file.adjustment,
         catalog,
         moves: file.moves,
         simulation: file.simulation,
@@ -592,6 +629,9 @@ fn validate(src: &TomlSource, raw: RawDesign) -> Result<DesignFile, InputError> 
         }
     }
 
+    let tolerances = validate_tolerances(&c, raw.tolerances.as_ref())?;
+    let adjustment = validate_adjustment(src, &c, raw.adjustment.as_ref())?;
+
     Ok(DesignFile {
         name,
         description: raw.description.unwrap_or_default(),
@@ -613,6 +653,137 @@ fn validate(src: &TomlSource, raw: RawDesign) -> Result<DesignFile, InputError> 
         simulation,
         strength,
         fallback_material,
+        tolerances,
+        adjustment,
+    })
+}
+
+/// `[tolerances]`: each a ± band; percentages below 100, positions below 50 mm.
+fn validate_tolerances(c: &Checker, r: Option<&RawTolerances>) -> Result<Tolerances, InputError> {
+    let mut t = Tolerances::default();
+    let Some(r) = r else { return Ok(t) };
+    let percent = |key: &str, v: &Option<S<f64>>, into: &mut f64| -> Result<(), InputError> {
+        if let Some(v) = v {
+            let x = c.finite(key, v)?;
+            if !(0.0..100.0).contains(&x) {
+                return Err(c.src.error_at(
+                    key,
+                    v,
+                    format!("a tolerance is a ± band in percent, ≥ 0 and < 100 (got {x})"),
+                ));
+            }
+            *into = x;
+        }
+        Ok(())
+    };
+    percent("tolerances.rate_percent", &r.rate_percent, &mut t.rate_percent)?;
+    percent(
+        "tolerances.initial_tension_percent",
+        &r.initial_tension_percent,
+        &mut t.initial_tension_percent,
+    )?;
+    percent(
+        "tolerances.free_length_percent",
+        &r.free_length_percent,
+        &mut t.free_length_percent,
+    )?;
+    if let Some(v) = &r.position_m {
+        let x = c.finite("tolerances.position_m", v)?;
+        if !(0.0..=0.05).contains(&x) {
+            return Err(c.src.error_at(
+                "tolerances.position_m",
+                v,
+                format!(
+                    "the ± position tolerance must be in [0, 0.05] m (got {x}; is it in \
+                     millimetres?)"
+                ),
+            ));
+        }
+        t.position_m = x;
+    }
+    Ok(t)
+}
+
+/// `[adjustment]`: ranges ≥ 0 and at most 0.5 m, steps > 0 and not larger than their range.
+fn validate_adjustment(
+    src: &TomlSource,
+    c: &Checker,
+    r: Option<&RawAdjustment>,
+) -> Result<Adjustment, InputError> {
+    let d = Adjustment::default();
+    let Some(r) = r else { return Ok(d) };
+    let one = |name: &str,
+               range: &Option<S<f64>>,
+               step: &Option<S<f64>>,
+               defaults: (f64, f64)|
+     -> Result<(f64, f64), InputError> {
+        let range_key = format!("adjustment.{name}_range_m");
+        let step_key = format!("adjustment.{name}_step_m");
+        let mut out = defaults;
+        if let Some(v) = range {
+            let x = c.finite(&range_key, v)?;
+            if !(0.0..=0.5).contains(&x) {
+                return Err(src.error_at(
+                    &range_key,
+                    v,
+                    format!(
+                        "the ± {name} adjustment must be in [0, 0.5] m (got {x}; a negative \
+                         range means nothing, a large one is a unit mistake)"
+                    ),
+                ));
+            }
+            out.0 = x;
+        }
+        match step {
+            Some(v) => {
+                let x = c.finite(&step_key, v)?;
+                if x <= 0.0 {
+                    return Err(src.error_at(&step_key, v, format!("must be > 0 (got {x})")));
+                }
+                if out.0 > 0.0 && x > out.0 {
+                    return Err(src.error_at(
+                        &step_key,
+                        v,
+                        format!(
+                            "the step ({x} m) is larger than its range (± {} m): no setting \
+                             but the nominal one",
+                            out.0
+                        ),
+                    ));
+                }
+                out.1 = x;
+            }
+            None if out.0 > 0.0 && out.1 > out.0 => {
+                return Err(src.error(
+                    &step_key,
+                    format!(
+                        "the default step ({} m) is larger than the range (± {} m): set \
+                         {step_key}",
+                        out.1, out.0
+                    ),
+                ))
+            }
+            None => {}
+        }
+        Ok(out)
+    };
+    let rope = one(
+        "rope",
+        &r.rope_range_m,
+        &r.rope_step_m,
+        (d.rope_range_m, d.rope_step_m),
+    )?;
+    let guide = one(
+        "guide",
+        &r.guide_range_m,
+        &r.guide_step_m,
+        (d.guide_range_m, d.guide_step_m),
+    )?;
+    Ok(Adjustment {
+        rope_range_m: rope.0,
+        rope_step_m: rope.1,
+        guide_range_m: guide.0,
+        guide_step_m: guide.1,
     })
 }
 
@@ -956,13 +1127,54 @@ fn validate_search(
         Some(v) => c.non_negative("search.slack_margin_m", v)?,
         None => 0.005,
     };
-    let assembly_tolerance = match &r.assembly_tolerance_m {
-        Some(v) => c.in_range("search.assembly_tolerance_m", v, 0.0, 0.05)?,
-        None => 0.001,
+    for (key, v, to) in [
+        (
+            "search.assembly_tolerance_m",
+            &r.assembly_tolerance_m,
+            "tolerances.position_m",
+        ),
+        (
+            "search.rate_tolerance_percent",
+            &r.rate_tolerance_percent,
+            "tolerances.rate_percent",
+        ),
+    ] {
+        if let Some(v) = v {
+            return Err(src.error_at(
+                key,
+                v,
+                format!("this key moved: set `{to}` in a [tolerances] table instead"),
+            ));
+        }
+    }
+    let rank_by = match &r.rank_by {
+        None => RankBy::default(),
+        Some(o) => match o.get_ref().as_str() {
+            "tuned" => RankBy::Tuned,
+            "nominal" => RankBy::Nominal,
+            other => {
+                return Err(src.error_at(
+                    "search.rank_by",
+                    o,
+                    format!("must be \"tuned\" or \"nominal\" (got \"{other}\")"),
+                ))
+            }
+        },
     };
-    let rate_tolerance_percent = match &r.rate_tolerance_percent {
-        Some(v) => c.in_range("search.rate_tolerance_percent", v, 0.0, 50.0)?,
-        None => 10.0,
+    let target_residual_nm = r
+        .target_residual_nm
+        .as_ref()
+        .map(|v| c.positive("search.target_residual_nm", v))
+        .transpose()?;
+    let yield_builds = match &r.yield_builds {
+        Some(v) => {
+            let n = c.positive_int("search.yield_builds", v)?;
+            if n > 1_000_000 {
+                return Err(src.error_at("search.yield_builds", v, "must be ≤ 1,000,000"));
+            }
+            n
+        }
+        None => SearchConfig::default().yield_builds,
     };
     let objective = match &r.objective {
         None => Objective::Max,
@@ -994,11 +1206,10 @@ fn validate_search(
             hardware_allowance,
             slack_margin,
         },
-        tolerances: BuildTolerances {
-            assembly_m: assembly_tolerance,
-            rate_percent: rate_tolerance_percent,
-        },
         objective,
+        rank_by,
+        target_residual_nm,
+        yield_builds,
         top,
         min_static_safety_factor: r
             .min_static_safety_factor

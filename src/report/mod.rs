@@ -10,6 +10,7 @@ pub mod evaluate;
 pub mod identify;
 pub mod ranked;
 pub mod simulate;
+pub mod tuning;
 pub mod validate;
 
 use serde::Serialize;

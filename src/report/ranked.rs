@@ -9,12 +9,21 @@ use serde_json::Value;
 use super::evaluate::{add_candidate, residual_plot};
 use super::{csv_number, to_json};
 use crate::error::Error;
-use crate::platform::{Link, LinkMasses};
+use super::tuning::RetuneRow;
+use crate::search::tuning::{Adjustment, Tolerances};
+use crate::platform::LinkMasses;
 use crate::plots::{GoodmanPlot, GoodmanPoint};
 use crate::plots::{Rendered, ResidualPlot, TradeoffPlot, TradeoffPoint};
 use crate::ranking::{CheckedDesign, DynamicSummary, MoveCheck, MoveViolation};
 use crate::search::tolerance::Tolerance;
-use crate::search::{IdealDesign, Objective, PayloadResidual, PruneCounts, StrengthFailures};
+use crate::search::{
+    IdealDesign, Objective, PayloadResidual, PruneCounts, RankBy, StrengthFailures,
+};
+
+/// Files written before the tuned ranking were ranked by the nominal residual.
+fn nominal() -> RankBy {
+    RankBy::Nominal
+}
 use crate::spring_life::{goodman_points, SpringStress, CYCLE_LIFE_INFINITE, SSU_OVER_SUT};
 use crate::study::{Study, SweepReport};
 
@@ -98,6 +107,21 @@ pub struct DesignRow {
     /// Worst residual when built with the assembly and rate tolerances of the design file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<Tolerance>,
+    /// The worst objective over the corners of the tolerance box, each tuned with the best
+    /// adjustment in range (N·m); absent when ranked by the nominal residual.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tuned_residual_nm: Option<f64>,
+    /// A tuning within range and ratings exists at every corner.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robust: Option<bool>,
+    /// Share of Monte Carlo builds whose tuned objective (convex stage, 10° poses) meets the
+    /// target (%).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yield_percent: Option<f64>,
+    /// The worst corner (the first without a tuning, if any): its deviations and the
+    /// adjustment it needs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub worst_corner: Option<RetuneRow>,
     /// Stress, safety factors and life of one spring over every payload, pose and move;
     /// absent when the catalog gives no wire data for the part.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -106,8 +130,10 @@ pub struct DesignRow {
 
 impl DesignRow {
     /// The row of a checked design at `rank` on `link`.
-    pub fn new(rank: usize, c: &CheckedDesign, link: &Link) -> DesignRow {
+    pub fn new(rank: usize, c: &CheckedDesign, study: &Study) -> DesignRow {
+        let link = &study.platform.link;
         let d = &c.design;
+        let rb = d.robustness.as_ref();
         let dy = c.dynamics.as_ref();
         let m = &d.mechanism;
         let a = &d.assessment;
@@ -156,6 +182,17 @@ impl DesignRow {
                 .collect(),
             dynamic_checks: dy.map(|x| x.checks.clone()).unwrap_or_default(),
             tolerance: c.tolerance,
+            tuned_residual_nm: rb.map(|r| r.tuned_residual_nm),
+            robust: rb.map(|r| r.robust),
+            yield_percent: rb.map(|r| r.yield_percent).filter(|y| y.is_finite()),
+            worst_corner: rb.and_then(|r| r.corners.get(r.worst_corner)).map(|b| {
+                RetuneRow::new(
+                    b,
+                    &study.adjustment,
+                    study.platform.tuned_payload().mass,
+                    true,
+                )
+            }),
             spring_stress: c.stress.clone(),
         }
     }
@@ -221,6 +258,22 @@ pub struct RankedFile {
     pub catalog: String,
     /// What was minimised.
     pub objective: Objective,
+    /// What the ranking orders by.
+    #[serde(default = "nominal")]
+    pub rank_by: RankBy,
+    /// The tolerances the tuned residual is taken over.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerances: Option<Tolerances>,
+    /// The adjustments the tuning may use.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adjustment: Option<Adjustment>,
+    /// A Monte Carlo build counts toward the yield when its tuned objective is at most this
+    /// (N·m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_residual_nm: Option<f64>,
+    /// Monte Carlo builds of the yield.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yield_builds: Option<usize>,
     /// The pose range (deg).
     pub pose_range_deg: [f64; 2],
     /// Its step (deg).
@@ -248,12 +301,18 @@ impl RankedFile {
     /// The file of a sweep of `study`.
     pub fn new(study: &Study, report: &SweepReport) -> RankedFile {
         let r = &report.result;
+        let tuned = study.search.rank_by == RankBy::Tuned;
         RankedFile {
             design: study.name.clone(),
             design_file: study.source.as_ref().map(|p| p.display().to_string()),
             design_file_sha256: study.source_sha256.clone(),
             catalog: study.catalog.path.display().to_string(),
             objective: study.search.objective,
+            rank_by: study.search.rank_by,
+            tolerances: tuned.then_some(study.tolerances),
+            adjustment: tuned.then_some(study.adjustment),
+            target_residual_nm: tuned.then_some(r.target_residual_nm),
+            yield_builds: tuned.then_some(study.search.yield_builds),
             pose_range_deg: [study.poses.from_deg, study.poses.to_deg],
             pose_step_deg: study.poses.step_deg,
             candidates: r.candidates,
@@ -262,7 +321,7 @@ impl RankedFile {
                 .checked
                 .iter()
                 .enumerate()
-                .map(|(i, d)| DesignRow::new(i + 1, d, &study.platform.link))
+                .map(|(i, d)| DesignRow::new(i + 1, d, study))
                 .collect(),
             pruned: r.pruned.clone(),
             strength_failures: r.strength_failures.clone(),
@@ -298,7 +357,7 @@ fn best_failing_row(study: &Study, report: &SweepReport) -> Option<DesignRow> {
         stress: d.stress.clone(),
         strength_violations,
     };
-    Some(DesignRow::new(0, &c, &study.platform.link))
+    Some(DesignRow::new(0, &c, study))
 }
 
 /// Strength-failure summary, for people.
@@ -391,6 +450,13 @@ fn csv_cells(d: &DesignRow) -> Result<Vec<(String, String)>, Error> {
                     csv_number(Some(p.worst_residual_nm)),
                 )
             })),
+            ("worst_corner", Value::Object(inner)) => {
+                out.extend(
+                    inner
+                        .iter()
+                        .map(|(k, v)| (format!("worst_corner_{k}"), cell(v))),
+                );
+            }
             (_, Value::Object(inner)) => {
                 out.extend(inner.iter().map(|(k, v)| (k.clone(), cell(v))));
             }
@@ -501,6 +567,27 @@ const COLUMNS: &[Column] = &[
         width: 5,
         cell: |d| format!("{:.0}", d.worst_theta_m_deg),
         ideal: |i| format!("{:.0}", i.worst_theta_m_deg),
+    },
+    Column {
+        name: "tuned",
+        unit: "(N·m)",
+        width: 6,
+        cell: |d| opt_fmt(d.tuned_residual_nm, 3),
+        ideal: dash,
+    },
+    Column {
+        name: "rob",
+        unit: "",
+        width: 3,
+        cell: |d| d.robust.map_or("-".into(), yes_no),
+        ideal: dash,
+    },
+    Column {
+        name: "yield",
+        unit: "(%)",
+        width: 5,
+        cell: |d| opt_fmt(d.yield_percent, 0),
+        ideal: dash,
     },
     Column {
         name: "tol",
@@ -644,6 +731,25 @@ pub fn ranked_table(f: &RankedFile) -> String {
     }
     if let Some(i) = &f.ideal_reference {
         s += &table_line(COLUMNS.iter().map(|c| (c.ideal)(i)));
+    }
+    if let (Some(t), Some(a), Some(target)) = (&f.tolerances, &f.adjustment, f.target_residual_nm) {
+        s += &format!(
+            "tuned: worst objective over the corners of ±{}% rate, ±{}% initial tension, ±{}% free \
+             length, ±{} mm l1 and l_s, each after the best rope (±{} mm in {} mm steps) and guide \
+             (±{} mm in {} mm steps) setting; rob: a tuning within range and ratings at every \
+             corner; yield: share of {} random builds whose tuned objective (first-order statics, \
+             10° poses) is ≤ {:.3} N·m\n",
+            t.rate_percent,
+            t.initial_tension_percent,
+            t.free_length_percent,
+            t.position_m * 1e3,
+            a.rope_range_m * 1e3,
+            a.rope_step_m * 1e3,
+            a.guide_range_m * 1e3,
+            a.guide_step_m * 1e3,
+            f.yield_builds.unwrap_or(0),
+            target
+        );
     }
     if f.designs.iter().any(|d| d.outside_identified_model) {
         s += "* l1 far from where the lumped masses were identified: the model is extrapolated\n";

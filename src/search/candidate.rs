@@ -13,7 +13,8 @@ use crate::model::{Arm, Spring};
 use super::assess::{assess, check_springs};
 use super::context::{linspace, SearchContext};
 use super::nelder_mead::{minimise, simplex, Run};
-use super::objective::{Geometry, Objective};
+use super::objective::{Geometry, Objective, WeightedPayload};
+use crate::platform::{Platform, PoseGrid};
 use super::refine::{polish, window_at, Polish, INFEASIBLE, PENALTY};
 use super::RankedDesign;
 
@@ -109,35 +110,12 @@ pub struct Term {
 impl ConvexStage<'_, '_> {
     /// The rows' l1-only terms, one per pose × weighted payload.
     pub fn terms(&self, l1: f64) -> Vec<Term> {
-        let p = self.ctx.problem.platform;
-        let spring = Spring::none(l1);
-        let mut out = Vec::with_capacity(self.ctx.lp_grid.len() * self.ctx.coarse.payloads.len());
-        for pay in &self.ctx.coarse.payloads {
-            let arm = Arm::new(&p.link, p.gravity, pay.mass, spring);
-            let lam = arm.lambda;
-            for th in self.ctx.lp_grid.iter() {
-                let mut tt = th;
-                let mut ga = 0.0;
-                for _ in 0..3 {
-                    ga = arm.b_g * tt.cos();
-                    tt = th + arm.c8 * (lam - 2.0) * ga;
-                }
-                let ta = th - arm.c7 * ga;
-                out.push(Term {
-                    w: pay.weight,
-                    a_g_cos_t: arm.a_g * tt.cos(),
-                    a_f: arm.a_f,
-                    cos_m: th.cos(),
-                    sin_ma: (th - ta).sin(),
-                    sin_a: ta.sin(),
-                    theta_m: th,
-                    theta_a: ta,
-                    beta_t: arm.a_g * tt.sin().abs() * arm.c8 * (lam * lam - 3.0 * lam).abs(),
-                    c7: arm.c7,
-                });
-            }
-        }
-        out
+        terms_on(
+            self.ctx.problem.platform,
+            &self.ctx.coarse.payloads,
+            &self.ctx.lp_grid,
+            l1,
+        )
     }
 
     /// The convex stage at (l1, l_s), with `terms` = `self.terms(l1)`.
@@ -157,18 +135,8 @@ impl ConvexStage<'_, '_> {
                 binding: w.binding,
             };
         }
-        let k = self.stiffness;
-        rows.clear();
-        rows.extend(terms.iter().map(|t| {
-            let lever = l1 * t.sin_ma + l_s * t.cos_m;
-            let d = rope_length(l1, l_s, t.sin_a);
-            let f = t.a_f * k * lever;
-            (t.w * (t.a_g_cos_t - f), -t.w * f / d)
-        }));
-        let (e, value) = match self.ctx.problem.config.objective {
-            Objective::Max => minimax_1d(rows, w.lo, w.hi),
-            Objective::Rms => least_squares_1d(rows, w.lo, w.hi),
-        };
+        fill_rows(terms, l1, l_s, self.stiffness, rows);
+        let (e, value) = minimise_1d(self.ctx.problem.config.objective, rows, w.lo, w.hi);
         ConvexPoint {
             pre_extension: e,
             value,
@@ -199,6 +167,75 @@ impl ConvexStage<'_, '_> {
                 t.beta_t + t.a_f * df.abs() * 2.0 * t.c7
             })
             .fold(0.0, f64::max)
+    }
+}
+
+/// The rows' l1-only terms on `grid`, one per pose × payload of `payloads` (the deflection of
+/// the link without the spring's pull, see [`ConvexStage`]).
+pub fn terms_on(
+    platform: &Platform,
+    payloads: &[WeightedPayload],
+    grid: &PoseGrid,
+    l1: f64,
+) -> Vec<Term> {
+    let spring = Spring::none(l1);
+    let mut out = Vec::with_capacity(grid.len() * payloads.len());
+    for pay in payloads {
+        let arm = Arm::new(&platform.link, platform.gravity, pay.mass, spring);
+        let lam = arm.lambda;
+        for th in grid.iter() {
+            let mut tt = th;
+            let mut ga = 0.0;
+            for _ in 0..3 {
+                ga = arm.b_g * tt.cos();
+                tt = th + arm.c8 * (lam - 2.0) * ga;
+            }
+            let ta = th - arm.c7 * ga;
+            out.push(Term {
+                w: pay.weight,
+                a_g_cos_t: arm.a_g * tt.cos(),
+                a_f: arm.a_f,
+                cos_m: th.cos(),
+                sin_ma: (th - ta).sin(),
+                sin_a: ta.sin(),
+                theta_m: th,
+                theta_a: ta,
+                beta_t: arm.a_g * tt.sin().abs() * arm.c8 * (lam * lam - 3.0 * lam).abs(),
+                c7: arm.c7,
+            });
+        }
+    }
+    out
+}
+
+/// The affine residual rows r_k(e) = a_k + b_k e of the convex stage at (l1, l_s) with total
+/// stiffness `k`, from `terms` = [`terms_on`] at l1.
+pub fn fill_rows(terms: &[Term], l1: f64, l_s: f64, k: f64, rows: &mut Vec<(f64, f64)>) {
+    rows.clear();
+    rows.extend(terms.iter().map(|t| {
+        let lever = l1 * t.sin_ma + l_s * t.cos_m;
+        let d = rope_length(l1, l_s, t.sin_a);
+        let f = t.a_f * k * lever;
+        (t.w * (t.a_g_cos_t - f), -t.w * f / d)
+    }));
+}
+
+/// min over e ∈ [lo, hi] of the objective of the rows: (argmin, value).
+pub fn minimise_1d(objective: Objective, rows: &[(f64, f64)], lo: f64, hi: f64) -> (f64, f64) {
+    match objective {
+        Objective::Max => minimax_1d(rows, lo, hi),
+        Objective::Rms => least_squares_1d(rows, lo, hi),
+    }
+}
+
+/// The objective of the rows at e.
+pub fn value_1d(objective: Objective, rows: &[(f64, f64)], e: f64) -> f64 {
+    match objective {
+        Objective::Max => rows.iter().map(|r| (r.0 + r.1 * e).abs()).fold(0.0, f64::max),
+        Objective::Rms => {
+            let ss: f64 = rows.iter().map(|r| (r.0 + r.1 * e).powi(2)).sum();
+            (ss / rows.len().max(1) as f64).sqrt()
+        }
     }
 }
 
@@ -494,6 +531,7 @@ pub fn finish(
                 body: part.body,
                 stress,
                 strength_violations,
+                robustness: None,
             });
         };
         let u = check.usage;

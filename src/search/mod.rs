@@ -18,6 +18,8 @@ pub mod nelder_mead;
 pub mod objective;
 pub mod refine;
 pub mod tolerance;
+pub mod tuned;
+pub mod tuning;
 pub mod window;
 
 use std::cmp::Ordering;
@@ -30,6 +32,8 @@ use crate::materials::MaterialTable;
 use crate::mechanism::{Limit, Mechanism, RodLimits, SpringCount, Usage};
 use crate::platform::{Platform, PoseGrid};
 use crate::spring_life::{self, SpringBody, SpringStress, StrengthLimits};
+use objective::Evaluator;
+use tuning::{Adjustment, Robustness, Tolerances, Tuner, YieldSettings};
 
 pub use assess::{assess, check_springs, Assessment, PayloadResidual, SpringCheck};
 pub use candidate::PruneReason;
@@ -58,6 +62,17 @@ impl SearchBounds {
             sides: self.sides,
         })
     }
+}
+
+/// What the ranking orders by (design file `search.rank_by`, `--rank-by`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum RankBy {
+    /// The tuned residual: the worst corner of the tolerance box after the best adjustment.
+    #[default]
+    Tuned,
+    /// The nominal residual: the design built exactly.
+    Nominal,
 }
 
 /// How the search works. Every knob is documented at its field with its default; the design
@@ -117,6 +132,22 @@ pub struct SearchConfig {
     pub ideal_grid_points: usize,
     /// Best catalog designs that seed the ideal reference. Default 3.
     pub ideal_seeds: usize,
+    /// What the ranking orders by. Default [`RankBy::Tuned`].
+    pub rank_by: RankBy,
+    /// A Monte Carlo build is good when its tuned objective is at most this (N·m); `None`: 1 %
+    /// of the tuned payload's largest uncompensated |Γcoup| over the poses. Default `None`.
+    pub target_residual_nm: Option<f64>,
+    /// Monte Carlo builds of the yield. Default 1000.
+    pub yield_builds: usize,
+    /// Their seed. Default 1.
+    pub yield_seed: u64,
+    /// With the tuned ranking, the best `tuned_pool × top` nominal designs (at least
+    /// `top + 20`) are searched again for the tuned objective. Default 2.
+    pub tuned_pool: usize,
+    /// Nelder–Mead iterations of that search. Default 60.
+    pub tuned_iterations: u64,
+    /// Pose step of the convex stage that picks a tuning (deg). Default 5.
+    pub tuning_step_deg: f64,
 }
 
 impl Default for SearchConfig {
@@ -145,6 +176,13 @@ impl Default for SearchConfig {
             ideal_tolerance_nm: 1e-7,
             ideal_grid_points: 6,
             ideal_seeds: 3,
+            rank_by: RankBy::Tuned,
+            target_residual_nm: None,
+            yield_builds: 1000,
+            yield_seed: 1,
+            tuned_pool: 2,
+            tuned_iterations: 60,
+            tuning_step_deg: 5.0,
         }
     }
 }
@@ -166,6 +204,53 @@ pub struct SearchProblem<'a> {
     pub materials: &'a MaterialTable,
     /// What the springs must withstand.
     pub strength: StrengthLimits,
+    /// The tolerances of the springs and of assembly.
+    pub tolerances: Tolerances,
+    /// What the builder can adjust.
+    pub adjustment: Adjustment,
+}
+
+impl SearchProblem<'_> {
+    /// The tuner of this problem's designs: its objective over the weighted payloads, the
+    /// setting picked by the convex stage on poses `step_deg` apart.
+    pub fn tuner(&self, step_deg: f64) -> Tuner<'_> {
+        let payloads = Evaluator::new(self.platform, self.poses, self.config.objective).payloads;
+        Tuner::new(
+            self.platform,
+            self.rod,
+            self.poses,
+            self.config.objective,
+            payloads,
+            self.adjustment,
+            step_deg,
+        )
+    }
+
+    /// The yield's target: `config.target_residual_nm`, or 1 % of the tuned payload's largest
+    /// uncompensated |Γcoup| over the poses (flexible statics; rigid if they fail).
+    pub fn target_residual_nm(&self) -> f64 {
+        if let Some(t) = self.config.target_residual_nm {
+            return t;
+        }
+        let p = self.platform;
+        let tuned = p.tuned_payload();
+        let arm = crate::model::Arm::new(&p.link, p.gravity, tuned.mass, crate::model::Spring::none(0.0));
+        let mut worst: f64 = 0.0;
+        let flexible = arm.for_each_static(&self.poses, |s| worst = worst.max(s.gamma_coup.abs()));
+        if flexible.is_err() {
+            worst = p.link.gravity_moment(p.gravity, tuned.mass);
+        }
+        0.01 * worst
+    }
+
+    /// The yield's settings.
+    pub fn yield_settings(&self) -> YieldSettings {
+        YieldSettings {
+            builds: self.config.yield_builds,
+            seed: self.config.yield_seed,
+            target_nm: self.target_residual_nm(),
+        }
+    }
 }
 
 /// The sweep was stopped by the user before it finished; nothing it found is reported.
@@ -212,9 +297,30 @@ pub struct RankedDesign {
     pub stress: Option<SpringStress>,
     /// The strength limits the static stress check breaks.
     pub strength_violations: Vec<Limit>,
+    /// The tolerance corners tuned and the yield; `None` when ranked by the nominal residual.
+    pub robustness: Option<Robustness>,
 }
 
 impl RankedDesign {
+    /// Robust, within the strength limits: the first group of the tuned ranking.
+    pub fn robust_and_strong(&self) -> bool {
+        self.strength_violations.is_empty() && self.robustness.as_ref().is_none_or(|r| r.robust)
+    }
+
+    /// The tuned ranking: robust designs within the strength limits first, then by tuned
+    /// residual, then the search's order.
+    fn tuned_cmp(&self, other: &RankedDesign) -> Ordering {
+        let tuned = |d: &RankedDesign| {
+            d.robustness
+                .as_ref()
+                .map_or(f64::INFINITY, |r| r.tuned_residual_nm)
+        };
+        (!self.robust_and_strong())
+            .cmp(&!other.robust_and_strong())
+            .then_with(|| tuned(self).total_cmp(&tuned(other)))
+            .then_with(|| self.key_cmp(other))
+    }
+
     /// Designs that pass the strength limits come first, then by objective.
     fn key_cmp(&self, other: &RankedDesign) -> Ordering {
         (!self.strength_violations.is_empty())
@@ -355,6 +461,8 @@ pub struct SweepResult {
     pub strength_failures: StrengthFailures,
     /// The design with the lowest objective among those failing a strength limit.
     pub best_failing: Option<RankedDesign>,
+    /// The yield's target (N·m).
+    pub target_residual_nm: f64,
 }
 
 /// The better of two strength-failing designs (the search's total order).
@@ -460,7 +568,16 @@ pub fn sweep(
             .then_with(|| a.1.part_number.cmp(&b.1.part_number))
             .then_with(|| a.2.cmp(&b.2))
     });
-    let mut top = TopN::new(config.top);
+    let tuned = config.rank_by == RankBy::Tuned;
+    let pool = if tuned {
+        config
+            .top
+            .saturating_mul(config.tuned_pool)
+            .max(config.top.saturating_add(20))
+    } else {
+        config.top
+    };
+    let mut top = TopN::new(pool);
     let mut feasible = 0;
     let mut strength_failures = StrengthFailures::default();
     let mut best_failing: Option<RankedDesign> = None;
@@ -505,7 +622,42 @@ pub fn sweep(
     if (hooks.cancelled)() {
         return Err(Cancelled);
     }
-    let designs = top.items;
+    let mut designs = top.items;
+    if tuned {
+        let coarse = problem.tuner(config.coarse_step_deg);
+        let fine = problem.tuner(config.tuning_step_deg);
+        let corners = problem.tolerances.corners();
+        let how = tuned::TunedSearch {
+            tuner: &coarse,
+            fine: &fine,
+            corners: &corners,
+        };
+        let find = |d: &RankedDesign| {
+            catalog
+                .parts
+                .iter()
+                .find(|p| p.vendor == d.vendor && p.part_number == d.part_number)
+        };
+        designs = designs
+            .into_par_iter()
+            .map(|d| match find(&d) {
+                Some(part) => tuned::retune(&ctx, &how, part, d),
+                None => d,
+            })
+            .collect();
+        designs.sort_by(|a, b| a.tuned_cmp(b));
+        designs.truncate(config.top);
+        let ys = problem.yield_settings();
+        let yields: Vec<f64> = designs
+            .par_iter()
+            .map(|d| tuning::yield_percent(&coarse, &d.mechanism, &problem.tolerances, &ys))
+            .collect();
+        for (d, y) in designs.iter_mut().zip(yields) {
+            if let Some(r) = d.robustness.as_mut() {
+                r.yield_percent = y;
+            }
+        }
+    }
     // The ideal reference has no wire: seed it with the lowest objectives, whatever their
     // strength.
     let mut by_objective: Vec<&RankedDesign> =
@@ -536,5 +688,6 @@ pub fn sweep(
         feasible,
         strength_failures,
         best_failing,
+        target_residual_nm: problem.target_residual_nm(),
     })
 }

@@ -1,6 +1,7 @@
-//! How much a ranked design relies on being built exactly: its worst residual when l1, l_s and e
-//! are each off by the assembly tolerance, and its sensitivity to the spring rate (stock springs
-//! hold their rate to about ±10 %).
+//! How much a ranked design relies on being built exactly, nothing re-tuned: its worst residual
+//! when l1, l_s and e are each off by the position tolerance, and when the spring rate is off by
+//! its tolerance (`[tolerances]`). The tuned residual ([`super::tuning`]) is what a builder who
+//! adjusts gets; this is what one who doesn't gets.
 
 use serde::{Deserialize, Serialize};
 
@@ -9,25 +10,7 @@ use super::objective::Objective;
 use crate::mechanism::Mechanism;
 use crate::model::NoConvergence;
 use crate::platform::{Platform, PoseGrid};
-
-/// The tolerances a ranked design is checked with (design file `search.assembly_tolerance_m`,
-/// `search.rate_tolerance_percent`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BuildTolerances {
-    /// ± error on l1, l_s and e at assembly (m). Default 0.001.
-    pub assembly_m: f64,
-    /// ± error on the spring rate (%). Default 10.
-    pub rate_percent: f64,
-}
-
-impl Default for BuildTolerances {
-    fn default() -> Self {
-        BuildTolerances {
-            assembly_m: 0.001,
-            rate_percent: 10.0,
-        }
-    }
-}
+use super::tuning::Tolerances;
 
 /// The tolerance check of one design.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -47,10 +30,10 @@ pub fn tolerance(
     platform: &Platform,
     grid: &PoseGrid,
     objective: Objective,
-    tolerances: &BuildTolerances,
+    tolerances: &Tolerances,
     m: &Mechanism,
 ) -> Result<Tolerance, NoConvergence> {
-    let t = tolerances.assembly_m;
+    let t = tolerances.position_m;
     let score = |s| assess(platform, grid, s, objective).map(|a| a.objective_nm);
     let mut worst: f64 = 0.0;
     for corner in 0..8 {

@@ -1,0 +1,130 @@
+//! The search for the tuned objective: a candidate's geometry moved from its nominal optimum to
+//! where the worst corner of the tolerance box, tuned, is best (its optimum leaves room for the
+//! corners, so it is generally not the nominal one), then its corners tuned on the flexible
+//! statics and its yield drawn.
+
+use argmin::core::{CostFunction, Error as ArgminError};
+
+use super::candidate::finish;
+use super::context::SearchContext;
+use super::nelder_mead::{minimise, simplex, Run};
+use super::objective::Geometry;
+use super::refine::{window_at, PENALTY};
+use super::tuning::{robustness, Deviation, Tuner};
+use super::RankedDesign;
+use crate::catalog::SpringPart;
+use crate::mechanism::Mechanism;
+
+/// Added per corner without an admissible tuning (N·m): far above any residual a buildable
+/// design has, small enough that the simplex still sees the residual's slope.
+const UNTUNABLE: f64 = 100.0;
+
+#[derive(Clone, Copy)]
+struct TunedCost<'c, 'a> {
+    ctx: &'c SearchContext<'a>,
+    tuner: &'c Tuner<'a>,
+    corners: &'c [Deviation],
+    base: &'c Mechanism,
+}
+
+impl TunedCost<'_, '_> {
+    /// [l1, l_s, s] → the mechanism (e the fraction s of the nominal window, so the nominal
+    /// design stays within its limits) and the clamping penalty.
+    fn decode(&self, p: &[f64]) -> (Option<Mechanism>, f64) {
+        let b = self.ctx.problem.bounds;
+        let l1 = p[0].clamp(b.l1.0, b.l1.1);
+        let l_s = p[1].clamp(b.l_s.0, b.l_s.1);
+        let s = p[2].clamp(0.0, 1.0);
+        let penalty = PENALTY * ((p[0] - l1).abs() + (p[1] - l_s).abs() + (p[2] - s).abs());
+        let w = window_at(self.ctx, &self.base.rating, l1, l_s, (0.0, 0.0));
+        if !w.is_open() {
+            return (None, penalty + PENALTY * (w.lo - w.hi));
+        }
+        let m = Mechanism {
+            l1,
+            l_s,
+            pre_extension: w.lo + s * w.width(),
+            ..*self.base
+        };
+        (Some(m), penalty)
+    }
+
+    fn encode(&self, m: &Mechanism) -> Vec<f64> {
+        let w = window_at(self.ctx, &m.rating, m.l1, m.l_s, (0.0, 0.0));
+        let s = if w.width() > 0.0 {
+            ((m.pre_extension - w.lo) / w.width()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        vec![m.l1, m.l_s, s]
+    }
+}
+
+impl CostFunction for TunedCost<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, p: &Self::Param) -> Result<f64, ArgminError> {
+        let (m, penalty) = self.decode(p);
+        let Some(m) = m else {
+            return Ok(UNTUNABLE * (self.corners.len() + 1) as f64 + penalty);
+        };
+        let (worst, untunable, short) = self.tuner.proxy_worst(&m, self.corners);
+        Ok(worst + UNTUNABLE * untunable as f64 + PENALTY * short + penalty)
+    }
+}
+
+/// What the tuned search of one design needs besides the sweep's context.
+#[derive(Debug, Clone, Copy)]
+pub struct TunedSearch<'c, 'a> {
+    /// Tunes the corners inside the geometry search (a coarse pose grid).
+    pub tuner: &'c Tuner<'a>,
+    /// Tunes the corners of the result (a finer pose grid).
+    pub fine: &'c Tuner<'a>,
+    /// The corners of the tolerance box.
+    pub corners: &'c [Deviation],
+}
+
+/// Move `design`'s geometry to the optimum of the tuned objective (convex stage, Nelder–Mead
+/// from the nominal optimum), assess it nominally with the actual deflection, and tune its
+/// corners on the flexible statics. The nominal design is kept when the move fails.
+pub fn retune(
+    ctx: &SearchContext,
+    how: &TunedSearch,
+    part: &SpringPart,
+    design: RankedDesign,
+) -> RankedDesign {
+    let config = ctx.problem.config;
+    let cost = TunedCost {
+        ctx,
+        tuner: how.tuner,
+        corners: how.corners,
+        base: &design.mechanism,
+    };
+    let p0 = cost.encode(&design.mechanism);
+    let b = ctx.problem.bounds;
+    let step = config.refine_step_m * config.restart_scale;
+    let start = simplex(
+        &p0,
+        &[step, step, config.refine_window_step],
+        &[b.l1.1, b.l_s.1, 1.0],
+    );
+    let run = Run {
+        tolerance: config.refine_tolerance_nm,
+        max_iterations: config.tuned_iterations,
+    };
+    let moved = minimise(cost, start, run)
+        .and_then(|(p, _)| cost.decode(&p).0)
+        .and_then(|m| {
+            let g = Geometry {
+                l1: m.l1,
+                l_s: m.l_s,
+                pre_extension: m.pre_extension,
+            };
+            finish(ctx, part, m.count, g).ok()
+        });
+    let mut d = moved.unwrap_or(design);
+    let r = robustness(how.fine, &d.mechanism, &ctx.problem.tolerances);
+    d.robustness = Some(r);
+    d
+}

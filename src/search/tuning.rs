@@ -1,0 +1,697 @@
+//! Designs as they are built: the tolerances of stock springs and of assembly, the adjustments
+//! a builder has (a turnbuckle on the rope, a slotted guide mount), and the tuning that picks
+//! the adjustment for one realisation of the tolerances (MODEL.md, "Tolerances and tuning").
+//!
+//! A realisation changes the springs' rate, initial tension and free length and the as-built
+//! l1 and l_s. The support at the top of the rod is fixed, and the rope is cut to the build
+//! sheet's length, so every length that moves the spring's lower hook moves the rope offset c
+//! (x = |AB| + c, MODEL.md (R1)): a longer free length, a guide mounted or raised higher, a
+//! longer rope all lower c by as much (R3). For a fixed guide setting the residual is affine in
+//! e (the convex stage, [`super::candidate::ConvexStage`]), so the best rope setting is a 1-D
+//! convex problem: its continuous optimum clamped to the admissible window and rounded to the
+//! two neighbouring rope steps. The guide's steps are scanned. The choice is then checked, and
+//! polished by single rope steps, on the flexible statics at every scoring pose, and every
+//! spring limit is checked with every payload, deflection included.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::assess::{assess, check_springs};
+use super::candidate::{fill_rows, minimise_1d, terms_on, value_1d, Term};
+use super::objective::{rigid_rope_range, Evaluator, Objective, WeightedPayload};
+use super::window::PreExtensionWindow;
+use crate::mechanism::{Mechanism, RodLimits, SpringRating, Usage};
+use crate::platform::{Platform, PoseGrid};
+
+/// Tolerances of stock springs and of assembly (design file `[tolerances]`). Each is a ± band
+/// around the catalog or drawing value; the tuned residual is taken over the band's corners.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Tolerances {
+    /// ± spring rate (%). Default 10 (stock extension springs: designs/README.md).
+    pub rate_percent: f64,
+    /// ± initial tension (%). Default 15.
+    pub initial_tension_percent: f64,
+    /// ± free length (%). Default 2.
+    pub free_length_percent: f64,
+    /// ± as-built position of the attachment (l1) and of the guide (l_s) (m). Default 0.001.
+    pub position_m: f64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances {
+            rate_percent: 10.0,
+            initial_tension_percent: 15.0,
+            free_length_percent: 2.0,
+            position_m: 0.001,
+        }
+    }
+}
+
+impl Tolerances {
+    /// No tolerance at all: the design is built exactly.
+    pub fn zero() -> Tolerances {
+        Tolerances {
+            rate_percent: 0.0,
+            initial_tension_percent: 0.0,
+            free_length_percent: 0.0,
+            position_m: 0.0,
+        }
+    }
+
+    /// The corners of the tolerance box (2⁵ at most; a zero tolerance adds no corners), in a
+    /// fixed order.
+    pub fn corners(&self) -> Vec<Deviation> {
+        let axes = [
+            self.rate_percent / 100.0,
+            self.initial_tension_percent / 100.0,
+            self.free_length_percent / 100.0,
+            self.position_m,
+            self.position_m,
+        ];
+        let mut out = vec![[0.0; 5]];
+        for (i, &t) in axes.iter().enumerate() {
+            if t == 0.0 {
+                continue;
+            }
+            out = out
+                .into_iter()
+                .flat_map(|c| {
+                    [-t, t].map(|v| {
+                        let mut c = c;
+                        c[i] = v;
+                        c
+                    })
+                })
+                .collect();
+        }
+        out.into_iter().map(Deviation::from_array).collect()
+    }
+
+    /// One realisation drawn uniformly from the tolerance box.
+    pub fn sample(&self, rng: &mut impl Rng) -> Deviation {
+        let mut u = |t: f64| if t > 0.0 { rng.random_range(-t..=t) } else { 0.0 };
+        Deviation {
+            rate: u(self.rate_percent / 100.0),
+            initial_tension: u(self.initial_tension_percent / 100.0),
+            free_length: u(self.free_length_percent / 100.0),
+            l1: u(self.position_m),
+            l_s: u(self.position_m),
+        }
+    }
+}
+
+/// What can be changed after assembly (design file `[adjustment]`). Settings are whole steps
+/// counted from the nominal setting, within ± range.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Adjustment {
+    /// ± rope length change of the turnbuckle or rope clamp (m). Default 0.05.
+    pub rope_range_m: f64,
+    /// Its step (m). Default 0.001.
+    pub rope_step_m: f64,
+    /// ± guide height change of a slotted guide mount (m). Default 0: a fixed guide.
+    pub guide_range_m: f64,
+    /// Its step (m). Default 0.001.
+    pub guide_step_m: f64,
+}
+
+impl Default for Adjustment {
+    fn default() -> Self {
+        Adjustment {
+            rope_range_m: 0.05,
+            rope_step_m: 0.001,
+            guide_range_m: 0.0,
+            guide_step_m: 0.001,
+        }
+    }
+}
+
+impl Adjustment {
+    /// Nothing can be adjusted.
+    pub fn none() -> Adjustment {
+        Adjustment {
+            rope_range_m: 0.0,
+            guide_range_m: 0.0,
+            ..Adjustment::default()
+        }
+    }
+
+    fn steps(range: f64, step: f64) -> i64 {
+        if range > 0.0 && step > 0.0 {
+            (range / step + 1e-9).floor() as i64
+        } else {
+            0
+        }
+    }
+
+    /// Rope steps each way.
+    pub fn rope_steps(&self) -> i64 {
+        Self::steps(self.rope_range_m, self.rope_step_m)
+    }
+
+    /// Guide steps each way.
+    pub fn guide_steps(&self) -> i64 {
+        Self::steps(self.guide_range_m, self.guide_step_m)
+    }
+
+    /// The rope and guide changes of `s` (m).
+    pub fn lengths(&self, s: Setting) -> (f64, f64) {
+        (
+            s.rope as f64 * self.rope_step_m,
+            s.guide as f64 * self.guide_step_m,
+        )
+    }
+}
+
+/// One realisation of the tolerances: fractions of the catalog values, and metres.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Deviation {
+    /// Rate error (fraction: 0.1 is +10 %).
+    pub rate: f64,
+    /// Initial-tension error (fraction).
+    pub initial_tension: f64,
+    /// Free-length error (fraction).
+    pub free_length: f64,
+    /// As-built l1 − nominal (m).
+    pub l1: f64,
+    /// As-built guide height − nominal (m).
+    pub l_s: f64,
+}
+
+impl Deviation {
+    fn from_array(c: [f64; 5]) -> Deviation {
+        Deviation {
+            rate: c[0],
+            initial_tension: c[1],
+            free_length: c[2],
+            l1: c[3],
+            l_s: c[4],
+        }
+    }
+
+    /// The springs' rating as delivered; the listed maxima are kept.
+    pub fn rating(&self, r: &SpringRating) -> SpringRating {
+        SpringRating {
+            rate: r.rate * (1.0 + self.rate),
+            initial_tension: r.initial_tension * (1.0 + self.initial_tension),
+            free_length: r.free_length * (1.0 + self.free_length),
+            ..*r
+        }
+    }
+}
+
+/// An adjustment, in whole steps from the nominal setting. A positive rope setting lengthens the
+/// rope (the springs' extension and e fall); a positive guide setting raises the guide (l_s
+/// grows, and with the rope unchanged c falls as much).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, PartialOrd, Ord)]
+pub struct Setting {
+    /// Rope steps.
+    pub rope: i64,
+    /// Guide steps.
+    pub guide: i64,
+}
+
+/// The mechanism as built with deviation `d` and set with rope change `rope_m` and guide raise
+/// `guide_m` (MODEL.md (R3)): c' = c − δL0 − δl_s − Δr − g, l_s' = l_s + δl_s + g,
+/// e' = c' + F_i'/k_i'.
+pub fn built(m: &Mechanism, d: &Deviation, rope_m: f64, guide_m: f64) -> Mechanism {
+    let rating = d.rating(&m.rating);
+    let c = m.rope_offset()
+        - m.rating.free_length * d.free_length
+        - d.l_s
+        - guide_m
+        - rope_m;
+    Mechanism {
+        rating,
+        l1: m.l1 + d.l1,
+        l_s: m.l_s + d.l_s + guide_m,
+        pre_extension: c + rating.tension_offset(),
+        ..*m
+    }
+}
+
+/// Room kept inside the rigid window when tuning (m): the link's deflection moves the rope's
+/// extremes by about 1e-8 m on the shipped arms; the flexible check decides.
+const ROOM_M: f64 = 1e-6;
+
+/// Guide steps between two points of the coarse guide scan.
+const GUIDE_STRIDE: i64 = 5;
+
+/// The e in [lo, hi] that minimises the rows' objective, to 1e-8 m (the rope's steps are
+/// millimetres): bisection on a subgradient (max) or the clamped least-squares e (rms).
+fn argmin_1d(objective: Objective, rows: &[(f64, f64)], lo: f64, hi: f64) -> f64 {
+    if objective == Objective::Rms {
+        return minimise_1d(objective, rows, lo, hi).0;
+    }
+    let slope = |e: f64| {
+        let mut worst = (0.0, 0.0);
+        for &(a, b) in rows {
+            let r = a + b * e;
+            if r.abs() > worst.0 {
+                worst = (r.abs(), if r >= 0.0 { b } else { -b });
+            }
+        }
+        worst.1
+    };
+    let (mut l, mut h) = (lo, hi);
+    while h - l > 1e-8 {
+        let mid = 0.5 * (l + h);
+        if slope(mid) > 0.0 {
+            h = mid;
+        } else {
+            l = mid;
+        }
+    }
+    0.5 * (l + h)
+}
+
+/// Tunes built designs: what a builder can adjust, on which poses, for which payloads.
+#[derive(Debug, Clone)]
+pub struct Tuner<'a> {
+    /// The arm; every payload is checked against the spring limits.
+    pub platform: &'a Platform,
+    /// The rod and the slack margin.
+    pub rod: RodLimits,
+    /// The scoring poses.
+    pub poses: PoseGrid,
+    /// What is minimised, over `payloads`.
+    pub objective: Objective,
+    /// The payloads the objective weighs.
+    pub payloads: Vec<WeightedPayload>,
+    /// What can be adjusted.
+    pub adjustment: Adjustment,
+    /// Poses of the convex stage that picks the setting (a subset of `poses`).
+    pub proxy_poses: PoseGrid,
+}
+
+/// The convex stage's pick for one realisation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProxyTuning {
+    /// The setting.
+    pub setting: Setting,
+    /// Its objective on the convex stage (N·m).
+    pub value: f64,
+    /// The rope change the continuous optimum asks for, the range ignored (m).
+    pub rope_wanted_m: f64,
+}
+
+/// One realisation, tuned and checked on the flexible statics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TunedBuild {
+    /// The realisation.
+    pub deviation: Deviation,
+    /// The best setting; `None` when no setting in range keeps every limit.
+    pub setting: Option<Setting>,
+    /// The objective there (N·m); +∞ without a setting.
+    pub objective_nm: f64,
+    /// The worst |Γcoup| over the tuner's payloads and the poses (N·m).
+    pub worst_residual_nm: f64,
+    /// The setting is inside the adjustment range with room: the continuous optimum did not ask
+    /// for more rope than the range gives, and the guide is not at an end of its slot.
+    pub within_range: bool,
+    /// Every spring limit holds at that setting, every payload, every pose.
+    pub within_ratings: bool,
+    /// How hard the springs work there.
+    pub usage: Option<Usage>,
+    /// The built mechanism at that setting.
+    pub mechanism: Option<Mechanism>,
+}
+
+impl<'a> Tuner<'a> {
+    /// A tuner scoring `payloads` with `objective` on `poses`, the setting picked on a pose grid
+    /// of step `proxy_step_deg` (a whole multiple of the grid's step).
+    pub fn new(
+        platform: &'a Platform,
+        rod: RodLimits,
+        poses: PoseGrid,
+        objective: Objective,
+        payloads: Vec<WeightedPayload>,
+        adjustment: Adjustment,
+        proxy_step_deg: f64,
+    ) -> Tuner<'a> {
+        Tuner {
+            platform,
+            rod,
+            poses,
+            objective,
+            payloads,
+            adjustment,
+            proxy_poses: poses.coarsened(proxy_step_deg.to_radians()),
+        }
+    }
+
+    /// The pre-extension window of a built mechanism (every limit, the rigid rope range of the
+    /// whole continuous pose range).
+    fn window(&self, b: &Mechanism) -> PreExtensionWindow {
+        let rope = rigid_rope_range(b.l1, b.l_s, &self.poses);
+        PreExtensionWindow::new(&b.rating, &self.rod, b.l_s, rope, (ROOM_M, ROOM_M))
+    }
+
+    /// The convex stage's best setting of `m` for each realisation of `devs` (`None`: no
+    /// setting keeps the limits). Realisations that share rate and positions share their
+    /// residual rows. `exhaustive` scans every guide step; otherwise every `GUIDE_STRIDE`-th,
+    /// then the steps around each realisation's best.
+    pub fn proxy(
+        &self,
+        m: &Mechanism,
+        devs: &[Deviation],
+        exhaustive: bool,
+    ) -> Vec<Option<ProxyTuning>> {
+        self.proxy_with_shortfall(m, devs, exhaustive).0
+    }
+
+    /// [`Tuner::proxy`], and for each realisation without a setting how far (m) the closest
+    /// setting misses the limits or the range: the search's continuous penalty.
+    pub fn proxy_with_shortfall(
+        &self,
+        m: &Mechanism,
+        devs: &[Deviation],
+        exhaustive: bool,
+    ) -> (Vec<Option<ProxyTuning>>, Vec<f64>) {
+        let mut out: Vec<Option<ProxyTuning>> = vec![None; devs.len()];
+        let mut short = vec![f64::INFINITY; devs.len()];
+        let mut done = vec![false; devs.len()];
+        let ng = self.adjustment.guide_steps();
+        let mut terms: Vec<(f64, Vec<Term>)> = Vec::new();
+        let mut rows = Vec::new();
+        for first in 0..devs.len() {
+            if done[first] {
+                continue;
+            }
+            let key = |d: &Deviation| (d.rate, d.l1, d.l_s);
+            let group: Vec<usize> = (first..devs.len())
+                .filter(|&j| !done[j] && key(&devs[j]) == key(&devs[first]))
+                .collect();
+            for &j in &group {
+                done[j] = true;
+            }
+            let l1 = m.l1 + devs[first].l1;
+            let t = match terms.iter().position(|(x, _)| *x == l1) {
+                Some(i) => i,
+                None => {
+                    let tm = terms_on(self.platform, &self.payloads, &self.proxy_poses, l1);
+                    terms.push((l1, tm));
+                    terms.len() - 1
+                }
+            };
+            let mut seen = vec![false; (2 * ng + 1) as usize];
+            let mut visit = |g: i64, out: &mut Vec<Option<ProxyTuning>>| {
+                let idx = (g + ng) as usize;
+                if g.abs() > ng || seen[idx] {
+                    return;
+                }
+                seen[idx] = true;
+                self.at_guide(m, devs, &group, &terms[t].1, g, &mut rows, out, &mut short);
+            };
+            if exhaustive || ng <= GUIDE_STRIDE {
+                for g in -ng..=ng {
+                    visit(g, &mut out);
+                }
+            } else {
+                let mut g = -ng;
+                while g < ng {
+                    visit(g, &mut out);
+                    g += GUIDE_STRIDE;
+                }
+                visit(ng, &mut out);
+                for &j in &group {
+                    if let Some(p) = out[j] {
+                        let c = p.setting.guide;
+                        for g in c - GUIDE_STRIDE + 1..c + GUIDE_STRIDE {
+                            visit(g, &mut out);
+                        }
+                    }
+                }
+            }
+        }
+        (out, short)
+    }
+
+    /// One guide setting `g` for the realisations `group` of `devs` (same rate and positions):
+    /// updates each one's best in `out`.
+    #[allow(clippy::too_many_arguments)]
+    fn at_guide(
+        &self,
+        m: &Mechanism,
+        devs: &[Deviation],
+        group: &[usize],
+        terms: &[Term],
+        g: i64,
+        rows: &mut Vec<(f64, f64)>,
+        out: &mut [Option<ProxyTuning>],
+        short: &mut [f64],
+    ) {
+        let adj = &self.adjustment;
+        let nr = adj.rope_steps();
+        let step = adj.rope_step_m;
+        let guide_m = g as f64 * adj.guide_step_m;
+        // Per realisation: e at the nominal rope setting, its window and the e the rope reaches.
+        let spans: Vec<_> = group
+            .iter()
+            .map(|&j| {
+                let b = built(m, &devs[j], 0.0, guide_m);
+                let w = self.window(&b);
+                let lo = w.lo.max(b.pre_extension - nr as f64 * step);
+                let hi = w.hi.min(b.pre_extension + nr as f64 * step);
+                (b, w, lo, hi)
+            })
+            .collect();
+        for (&j, s) in group.iter().zip(&spans) {
+            short[j] = short[j].min((s.2 - s.3).max(0.0));
+        }
+        let (ulo, uhi) = spans
+            .iter()
+            .filter(|s| s.2 <= s.3)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, s| {
+                (a.0.min(s.1.lo), a.1.max(s.1.hi))
+            });
+        if ulo > uhi {
+            return;
+        }
+        let b0 = &spans[0].0;
+        fill_rows(terms, b0.l1, b0.l_s, b0.stiffness(), rows);
+        // Convex in e: the argmin over the union of the windows, clamped to a realisation's
+        // range, is that range's argmin.
+        let e_opt = argmin_1d(self.objective, rows, ulo, uhi);
+        for (&j, (b, w, lo, hi)) in group.iter().zip(&spans) {
+            if lo > hi {
+                continue;
+            }
+            let e0 = b.pre_extension;
+            // Rope steps i with e = e0 − i·step inside [lo, hi].
+            let (i_lo, i_hi) = if step > 0.0 && nr > 0 {
+                (
+                    ((e0 - hi) / step - 1e-9).ceil() as i64,
+                    ((e0 - lo) / step + 1e-9).floor() as i64,
+                )
+            } else {
+                (0, 0)
+            };
+            let (i_lo, i_hi) = (i_lo.max(-nr), i_hi.min(nr));
+            if i_lo > i_hi {
+                continue;
+            }
+            let e_c = e_opt.clamp(w.lo, w.hi);
+            let i_cont = if step > 0.0 { (e0 - e_c) / step } else { 0.0 };
+            let mut best: Option<(f64, i64)> = None;
+            for i in [i_cont.floor() as i64, i_cont.ceil() as i64] {
+                let i = i.clamp(i_lo, i_hi);
+                let v = value_1d(self.objective, rows, e0 - i as f64 * step);
+                if best.is_none_or(|(bv, bi)| v < bv || (v == bv && i.abs() < bi.abs())) {
+                    best = Some((v, i));
+                }
+            }
+            let Some((v, i)) = best else { continue };
+            let better = out[j].is_none_or(|p| {
+                v < p.value || (v == p.value && g.abs() < p.setting.guide.abs())
+            });
+            if better {
+                out[j] = Some(ProxyTuning {
+                    setting: Setting { rope: i, guide: g },
+                    value: v,
+                    rope_wanted_m: e0 - e_c,
+                });
+            }
+        }
+    }
+
+    /// The flexible objective of `m` built with `d` and set to `s`; `None` if the statics fail.
+    fn flexible(&self, m: &Mechanism, d: &Deviation, s: Setting) -> Option<f64> {
+        let (r, g) = self.adjustment.lengths(s);
+        let b = built(m, d, r, g);
+        let ev = Evaluator {
+            platform: self.platform,
+            payloads: self.payloads.clone(),
+            grid: self.poses,
+            objective: self.objective,
+        };
+        ev.score(b.spring()).ok().map(|sc| sc.value)
+    }
+
+    /// Tune `m` for realisation `d`: the convex stage's pick, polished by single rope steps on
+    /// the flexible statics, then every spring limit checked with every payload.
+    pub fn tune(&self, m: &Mechanism, d: &Deviation) -> TunedBuild {
+        let pick = self.proxy(m, std::slice::from_ref(d), true)[0];
+        self.tune_from(m, d, pick)
+    }
+
+    /// [`Tuner::tune`] from the convex stage's pick `pick` for `d`.
+    pub fn tune_from(&self, m: &Mechanism, d: &Deviation, pick: Option<ProxyTuning>) -> TunedBuild {
+        let none = TunedBuild {
+            deviation: *d,
+            setting: None,
+            objective_nm: f64::INFINITY,
+            worst_residual_nm: f64::INFINITY,
+            within_range: false,
+            within_ratings: false,
+            usage: None,
+            mechanism: None,
+        };
+        let Some(p) = pick else {
+            return none;
+        };
+        let nr = self.adjustment.rope_steps();
+        let mut s = p.setting;
+        let Some(mut v) = self.flexible(m, d, s) else {
+            return none;
+        };
+        for dir in [-1i64, 1] {
+            loop {
+                let t = Setting {
+                    rope: s.rope + dir,
+                    ..s
+                };
+                if t.rope.abs() > nr {
+                    break;
+                }
+                let (r, g) = self.adjustment.lengths(t);
+                let b = built(m, d, r, g);
+                let w = self.window(&b);
+                if !(w.lo..=w.hi).contains(&b.pre_extension) {
+                    break;
+                }
+                match self.flexible(m, d, t) {
+                    Some(vt) if vt < v => (s, v) = (t, vt),
+                    _ => break,
+                }
+            }
+        }
+        let (r, g) = self.adjustment.lengths(s);
+        let b = built(m, d, r, g);
+        let Ok(a) = assess(self.platform, &self.poses, b.spring(), self.objective) else {
+            return none;
+        };
+        let check = check_springs(&self.rod, &b, &a);
+        let weighted: Vec<f64> = self.payloads.iter().map(|p| p.mass).collect();
+        let worst = a
+            .residual_by_payload
+            .iter()
+            .filter(|r| weighted.contains(&r.mass_kg))
+            .map(|r| r.worst_residual_nm)
+            .fold(0.0, f64::max);
+        let ng = self.adjustment.guide_steps();
+        let rope_ok = p.rope_wanted_m.abs() <= self.adjustment.rope_range_m + 1e-9;
+        let guide_ok = ng == 0 || s.guide.abs() < ng;
+        TunedBuild {
+            deviation: *d,
+            setting: Some(s),
+            objective_nm: v,
+            worst_residual_nm: worst,
+            within_range: rope_ok && guide_ok,
+            within_ratings: check.violations.is_empty(),
+            usage: Some(check.usage),
+            mechanism: Some(b),
+        }
+    }
+
+    /// The convex stage's tuned objective of `m` over `devs`: the worst tuned value, how many
+    /// realisations have no admissible setting, and by how much they miss in all (m).
+    pub fn proxy_worst(&self, m: &Mechanism, devs: &[Deviation]) -> (f64, usize, f64) {
+        let (p, short) = self.proxy_with_shortfall(m, devs, false);
+        p.iter()
+            .zip(short)
+            .fold((0.0f64, 0usize, 0.0), |(w, n, s), (p, sh)| match p {
+                Some(p) => (w.max(p.value), n, s),
+                None => (w, n + 1, s + if sh.is_finite() { sh } else { 1.0 }),
+            })
+    }
+}
+
+/// The tolerance analysis of one design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robustness {
+    /// Each corner of the tolerance box, tuned.
+    pub corners: Vec<TunedBuild>,
+    /// The worst tuned objective over the corners that can be tuned (N·m).
+    pub tuned_residual_nm: f64,
+    /// A setting within the adjustment range that keeps every limit exists at every corner.
+    pub robust: bool,
+    /// Index into `corners` of the worst corner (the first one without a tuning if any).
+    pub worst_corner: usize,
+    /// Share of the Monte Carlo builds whose tuned objective (convex stage) is at most the
+    /// target (%).
+    pub yield_percent: f64,
+}
+
+/// How the yield is estimated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct YieldSettings {
+    /// Builds drawn uniformly from the tolerance box. Default 1000.
+    pub builds: usize,
+    /// Seed of the draw (ChaCha8). Default 1.
+    pub seed: u64,
+    /// A build is good when its tuned objective is at most this (N·m).
+    pub target_nm: f64,
+}
+
+/// The corners of `tolerances` tuned on the flexible statics; the yield is left NaN (see
+/// [`yield_percent`]).
+pub fn robustness(tuner: &Tuner, m: &Mechanism, tolerances: &Tolerances) -> Robustness {
+    let devs = tolerances.corners();
+    let picks = tuner.proxy(m, &devs, true);
+    let corners: Vec<TunedBuild> = devs
+        .iter()
+        .zip(picks)
+        .map(|(d, p)| tuner.tune_from(m, d, p))
+        .collect();
+    let ok = |c: &TunedBuild| c.setting.is_some() && c.within_ratings;
+    let robust = corners.iter().all(ok);
+    let worst_corner = corners.iter().position(|c| !ok(c)).unwrap_or_else(|| {
+        (0..corners.len())
+            .max_by(|&a, &b| corners[a].objective_nm.total_cmp(&corners[b].objective_nm))
+            .unwrap_or(0)
+    });
+    let tuned = corners
+        .iter()
+        .filter(|c| ok(c))
+        .map(|c| c.objective_nm)
+        .fold(0.0, f64::max);
+    Robustness {
+        tuned_residual_nm: tuned,
+        robust,
+        worst_corner,
+        yield_percent: f64::NAN,
+        corners,
+    }
+}
+
+/// The share of `settings.builds` builds, drawn uniformly from the tolerance box with the seed,
+/// whose tuned objective on the convex stage is at most the target (%).
+pub fn yield_percent(
+    tuner: &Tuner,
+    m: &Mechanism,
+    tolerances: &Tolerances,
+    settings: &YieldSettings,
+) -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let devs: Vec<Deviation> = (0..settings.builds)
+        .map(|_| tolerances.sample(&mut rng))
+        .collect();
+    let good = tuner
+        .proxy(m, &devs, false)
+        .iter()
+        .filter(|p| p.is_some_and(|p| p.value <= settings.target_nm))
+        .count();
+    100.0 * good as f64 / settings.builds.max(1) as f64
+}
