@@ -1,7 +1,8 @@
 //! The search for the tuned objective: a candidate's geometry moved from its nominal optimum to
 //! where the worst corner of the tolerance box, tuned, is best (its optimum leaves room for the
 //! corners, so it is generally not the nominal one), then its corners tuned on the flexible
-//! statics and its yield drawn.
+//! statics. The cost is max(worst tuned corner, exact build at the nominal setting) on the
+//! convex stage, plus a penalty per corner without a tuning and for how far it misses.
 
 use argmin::core::{CostFunction, Error as ArgminError};
 
@@ -70,7 +71,11 @@ impl CostFunction for TunedCost<'_, '_> {
             return Ok(UNTUNABLE * (self.corners.len() + 1) as f64 + penalty);
         };
         let (worst, untunable, short) = self.tuner.proxy_worst(&m, self.corners);
-        Ok(worst + UNTUNABLE * untunable as f64 + PENALTY * short + penalty)
+        // The exact build at the nominal setting should be no worse than the worst tuned one:
+        // then the nominal design is a design in its own right and the build sheet's settings
+        // are where tuning starts.
+        let nominal = self.tuner.proxy_nominal(&m);
+        Ok(worst.max(nominal) + UNTUNABLE * untunable as f64 + PENALTY * short + penalty)
     }
 }
 

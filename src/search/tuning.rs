@@ -238,7 +238,7 @@ const ROOM_M: f64 = 1e-6;
 /// Guide steps between two points of the coarse guide scan.
 const GUIDE_STRIDE: i64 = 5;
 
-/// The e in [lo, hi] that minimises the rows' objective, to 1e-8 m (the rope's steps are
+/// The e in [lo, hi] that minimises the rows' objective, to 1e-7 m (the rope's steps are
 /// millimetres): bisection on a subgradient (max) or the clamped least-squares e (rms).
 fn argmin_1d(objective: Objective, rows: &[(f64, f64)], lo: f64, hi: f64) -> f64 {
     if objective == Objective::Rms {
@@ -255,7 +255,7 @@ fn argmin_1d(objective: Objective, rows: &[(f64, f64)], lo: f64, hi: f64) -> f64
         worst.1
     };
     let (mut l, mut h) = (lo, hi);
-    while h - l > 1e-8 {
+    while h - l > 1e-7 {
         let mid = 0.5 * (l + h);
         if slope(mid) > 0.0 {
             h = mid;
@@ -603,6 +603,14 @@ impl<'a> Tuner<'a> {
             usage: Some(check.usage),
             mechanism: Some(b),
         }
+    }
+
+    /// The convex stage's objective of `m` built exactly, at the nominal setting.
+    pub fn proxy_nominal(&self, m: &Mechanism) -> f64 {
+        let terms = terms_on(self.platform, &self.payloads, &self.proxy_poses, m.l1);
+        let mut rows = Vec::new();
+        fill_rows(&terms, m.l1, m.l_s, m.stiffness(), &mut rows);
+        value_1d(self.objective, &rows, m.pre_extension)
     }
 
     /// The convex stage's tuned objective of `m` over `devs`: the worst tuned value, how many
