@@ -12,6 +12,10 @@ use serde::Serialize;
 
 use crate::model::arm::section_weights;
 
+pub mod dynamic;
+
+pub use dynamic::{identify_dynamic, DynamicFit, DynamicPrior};
+
 /// One rest pose, no spring.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StaticRow {
@@ -105,6 +109,57 @@ pub struct Identification {
     pub not_identifiable: Vec<NotIdentifiable>,
     /// Remarks on the data (e.g. one payload only).
     pub notes: Vec<String>,
+    /// The split of the inertial masses from a move record (`--dynamic`), if given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dynamic: Option<DynamicFit>,
+}
+
+impl Identification {
+    /// Take the split of the inertial masses from a move-record fit: m_la1, m_la2 become
+    /// identified; M = m_la1 a + m_la2 b too when the frequencies did not fix it (else the two
+    /// values of M are compared in a note).
+    pub fn with_dynamic(mut self, fit: DynamicFit) -> Identification {
+        let (e, s) = (&mut self.estimates, &mut self.standard_errors);
+        e.inertial_mass_base_kg = Some(fit.estimates[0]);
+        s.inertial_mass_base_kg = Some(fit.standard_errors[0]);
+        e.inertial_mass_tip_kg = Some(fit.estimates[1]);
+        s.inertial_mass_tip_kg = Some(fit.standard_errors[1]);
+        match (e.inertial_combination_kg, s.inertial_combination_kg) {
+            (Some(m), Some(sm)) => {
+                let d = fit.combination_kg[0] - m;
+                let sd = sm.hypot(fit.combination_kg[1]);
+                self.notes.push(format!(
+                    "m_la1·a + m_la2·b: {m:.6} kg from the frequencies, {:.6} kg from the move \
+                     ({:.1} combined standard errors apart{})",
+                    fit.combination_kg[0],
+                    d.abs() / sd.max(f64::MIN_POSITIVE),
+                    if d.abs() > 3.0 * sd {
+                        ": the two records disagree, check the payloads and EI"
+                    } else {
+                        ""
+                    }
+                ));
+            }
+            _ => {
+                e.inertial_combination_kg = Some(fit.combination_kg[0]);
+                s.inertial_combination_kg = Some(fit.combination_kg[1]);
+            }
+        }
+        self.not_identifiable.retain(|m| {
+            !matches!(
+                m.parameter,
+                "inertial_mass_base_kg" | "inertial_mass_tip_kg" | "inertial_combination_kg"
+            )
+        });
+        for v in fit.estimates.iter().filter(|v| **v < 0.0) {
+            self.notes.push(format!(
+                "a negative inertial mass ({v:.6} kg) is not physical: the model misses \
+                 something in the record"
+            ));
+        }
+        self.dynamic = Some(fit);
+        self
+    }
 }
 
 /// Why the data cannot be used at all.
@@ -446,5 +501,6 @@ pub fn identify(
         fit_rms_nm,
         not_identifiable: missing,
         notes,
+        dynamic: None,
     })
 }

@@ -3,9 +3,10 @@
 use std::path::PathBuf;
 
 use gravcomp::error::Error;
-use gravcomp::identify::{identify, Prior};
+use gravcomp::identify::{identify, identify_dynamic, DynamicPrior, Prior};
 use gravcomp::io::design::{CatalogNeed, Overrides};
 use gravcomp::io::identify::{load_frequencies, load_static};
+use gravcomp::model::Spring;
 use gravcomp::platform::LinkMasses;
 use gravcomp::report::identify::{link_toml, table, Fallback, IdentifyOutput};
 use gravcomp::report::to_json;
@@ -24,6 +25,17 @@ pub(super) struct IdentifyArgs {
     /// first_frequency_hz.
     #[arg(long, value_name = "FREQ.csv")]
     frequencies: Option<PathBuf>,
+    /// A move record (the CSV `validate` reads: t_s, theta_m_deg, gamma_coup_nm and/or
+    /// gamma_a_nm), measured with the design's [compensator] unless --move-without-spring:
+    /// splits m_la1 and m_la2.
+    #[arg(long, value_name = "MOVE.csv")]
+    dynamic: Option<PathBuf>,
+    /// The payload (kg) during the move record; default: the tuned payload.
+    #[arg(long, value_name = "KG", requires = "dynamic")]
+    payload: Option<f64>,
+    /// The move record was measured with the spring unhooked.
+    #[arg(long, requires = "dynamic")]
+    move_without_spring: bool,
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
 }
@@ -58,8 +70,73 @@ pub(super) fn run(args: &IdentifyArgs) -> Result<i32, Error> {
         m_lg2: m.m_lg2,
         flexural_rigidity: link.flexural_rigidity,
     };
-    let id = identify(&prior, &rows, &frequencies)
+    let mut id = identify(&prior, &rows, &frequencies)
         .map_err(|e| Error::from(gravcomp::error::InputError::new(&args.measured, "", e.0)))?;
+    if let Some(path) = &args.dynamic {
+        let measured = gravcomp::io::measured::load(path)?;
+        let payload = super::simulate::payload(&study, args.payload)?;
+        let spring = match (&study.compensator, args.move_without_spring) {
+            (_, true) => Spring::none(l1),
+            (Some(c), false) => c.compensator.spring(),
+            (None, false) => {
+                return Err(study.input_error(
+                    "compensator",
+                    "--dynamic: the move record is simulated with the design's [compensator], \
+                     and there is none: give one, or --move-without-spring if the record was \
+                     measured with the spring unhooked",
+                ))
+            }
+        };
+        let (e, se) = (&id.estimates, &id.standard_errors);
+        let pick = |v: Option<f64>, s: Option<f64>, design: f64| match v {
+            Some(v) => (v, s.unwrap_or(0.0)),
+            None => (design, 0.0),
+        };
+        let (ei, se_ei) = pick(
+            e.flexural_rigidity_n_m2,
+            se.flexural_rigidity_n_m2,
+            link.flexural_rigidity,
+        );
+        let (m_lg1, se_lg1) = pick(
+            e.gravitational_mass_base_kg,
+            se.gravitational_mass_base_kg,
+            m.m_lg1,
+        );
+        let (m_lg2, se_lg2) = pick(
+            e.gravitational_mass_tip_kg,
+            se.gravitational_mass_tip_kg,
+            m.m_lg2,
+        );
+        let from_design: Vec<&str> = [
+            ("EI", e.flexural_rigidity_n_m2),
+            ("m_lg1", e.gravitational_mass_base_kg),
+            ("m_lg2", e.gravitational_mass_tip_kg),
+        ]
+        .iter()
+        .filter(|(_, v)| v.is_none())
+        .map(|(n, _)| *n)
+        .collect();
+        let dyn_prior = DynamicPrior {
+            length: link.length,
+            gravity: study.platform.gravity,
+            payload: payload.mass,
+            spring,
+            flexural_rigidity: ei,
+            m_lg1,
+            m_lg2,
+            start: [m.m_la1, m.m_la2],
+            simulation: study.simulation,
+        };
+        let fit = identify_dynamic(&dyn_prior, &measured, [se_ei, se_lg1, se_lg2])
+            .map_err(|e| Error::from(gravcomp::error::InputError::new(path, "", e.0)))?;
+        id = id.with_dynamic(fit);
+        if !from_design.is_empty() {
+            id.notes.push(format!(
+                "the move fit holds {} at the design's value (not identified by the rest rows)",
+                from_design.join(", ")
+            ));
+        }
+    }
     let fallback = Fallback {
         length: link.length,
         mass: link.mass,

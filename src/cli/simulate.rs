@@ -67,7 +67,7 @@ pub(super) struct ValidateArgs {
 }
 
 /// The payload of `--payload`, or the tuned one.
-fn payload(study: &Study, flag: Option<f64>) -> Result<Payload, Error> {
+pub(super) fn payload(study: &Study, flag: Option<f64>) -> Result<Payload, Error> {
     let Some(m) = flag else {
         return Ok(*study.platform.tuned_payload());
     };

@@ -125,6 +125,31 @@ pub fn table(o: &IdentifyOutput) -> String {
         }
     }
     s.push_str(&format!("fit RMS (torques): {:.4e} N·m\n", id.fit_rms_nm));
+    if let Some(d) = &id.dynamic {
+        let fits: Vec<String> = d
+            .signals
+            .iter()
+            .zip(&d.fit_percent)
+            .map(|(c, f)| format!("{c} {f:.2} %"))
+            .collect();
+        s.push_str(&format!(
+            "move record ({} samples, {} kg): m_la1, m_la2 fitted to {}; fit RMS {:.4e} N·m; \
+             correlation {:.3}; {} Gauss–Newton iterations, {} simulations\n",
+            d.rows,
+            d.payload_kg,
+            fits.join(", "),
+            d.fit_rms_nm,
+            d.correlation,
+            d.iterations,
+            d.simulations
+        ));
+        if !d.unused_signals.is_empty() {
+            s.push_str(&format!(
+                "move record: not fitted: {}\n",
+                d.unused_signals.join(", ")
+            ));
+        }
+    }
     for m in &id.not_identifiable {
         s.push_str(&format!(
             "not identifiable: {}: {}\n",
