@@ -56,6 +56,30 @@ impl Location {
     }
 }
 
+/// An input value that is possible but unusual (a likely slip, not an impossibility): reported
+/// on stderr and in `evaluate`'s JSON, never a change of the exit code.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Warning {
+    /// The file.
+    pub file: PathBuf,
+    /// The key, dotted (`link.mass_kg`, `payload[1].mass_kg`).
+    pub key: String,
+    /// 1-based line of the value, when known.
+    pub line: Option<usize>,
+    /// What is unusual and what to check.
+    pub message: String,
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+        }
+        write!(f, ": {}: {}", self.key, self.message)
+    }
+}
+
 /// A bad input: a file (or a command-line flag) and what is wrong with it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputError {

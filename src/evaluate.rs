@@ -111,6 +111,9 @@ pub struct Evaluation {
     pub link: LinkSummary,
     /// One entry per payload.
     pub payloads: Vec<PayloadEvaluation>,
+    /// The design file's unusual values (file, key, line and what to check), as on stderr.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// The four lumped masses at one l1 (kg).
@@ -266,6 +269,7 @@ pub fn evaluate(
         outside_identified_model: platform.link.outside_identified_model(spring.l1),
         link: link_summary(platform, spring.l1),
         payloads,
+        warnings: Vec::new(),
     };
     let finite = eval.payloads.iter().all(|p| {
         let a = &p.at_180deg;

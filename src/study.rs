@@ -140,6 +140,9 @@ pub struct Study {
     pub fallback_material: Option<usize>,
     /// What the springs must withstand.
     pub strength: StrengthLimits,
+    /// Values of the design file that are possible but unusual (MODEL.md is not violated, but
+    /// a unit or typing slip is likely): printed on stderr, never a refusal.
+    pub warnings: Vec<crate::error::Warning>,
 }
 
 impl Study {
@@ -220,6 +223,7 @@ impl Study {
             materials: MaterialTable::builtin(),
             fallback_material: None,
             strength: StrengthLimits::default(),
+            warnings: Vec::new(),
         }
     }
 
@@ -310,7 +314,9 @@ impl Study {
 
 /// The statics of the study's compensator for every payload.
 pub fn run_evaluate(study: &Study) -> Result<Evaluation, Error> {
-    study.evaluate_spring(study.fixed_compensator()?.compensator.spring())
+    let mut eval = study.evaluate_spring(study.fixed_compensator()?.compensator.spring())?;
+    eval.warnings = study.warnings.iter().map(|w| w.to_string()).collect();
+    Ok(eval)
 }
 
 /// How many ranked designs the sweep's residual plot shows.

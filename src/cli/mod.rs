@@ -104,7 +104,11 @@ impl OutputArgs {
 
 /// Read the design file and resolve it with the flags.
 fn load_study(path: &Path, overrides: &Overrides) -> Result<Study, Error> {
-    design::load(path, overrides)
+    let study = design::load(path, overrides)?;
+    for w in &study.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(study)
 }
 
 /// Create the study's output folder (before any long work, so a bad path fails fast),

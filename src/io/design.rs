@@ -17,7 +17,7 @@ use crate::dynamics::simulate::{SimulationSettings, MAX_OUTPUT_ROWS};
 use crate::dynamics::trajectory::{
     Move, MoveTrajectory, Profile, SnapBounds, SnapLimited, MAX_DURATION_S,
 };
-use crate::error::{Error, InputError, Location};
+use crate::error::{Error, InputError, Location, Warning};
 use crate::materials::MaterialTable;
 use crate::mechanism::{Compensator, Mechanism, RodLimits, SpringCount};
 use crate::model::Spring;
@@ -254,6 +254,8 @@ struct DesignFile {
     strength: StrengthLimits,
     /// Index into the built-in material table.
     fallback_material: Option<usize>,
+    /// Unusual but possible values.
+    warnings: Vec<Warning>,
 }
 
 /// Which catalog a command needs.
@@ -419,6 +421,7 @@ fn resolve(path: &Path, file: DesignFile, o: &Overrides) -> Result<Study, Error>
         materials: table,
         fallback_material: file.fallback_material,
         strength: file.strength,
+        warnings: file.warnings,
     })
 }
 
@@ -479,7 +482,7 @@ fn resolve_compensator(
 
 fn validate(src: &TomlSource, raw: RawDesign) -> Result<DesignFile, InputError> {
     let c = Checker { src };
-    let name = raw.name.unwrap_or_else(|| {
+    let name = raw.name.clone().unwrap_or_else(|| {
         src.path
             .file_stem()
             .map_or("design".into(), |s| s.to_string_lossy().into_owned())
@@ -592,6 +595,7 @@ fn validate(src: &TomlSource, raw: RawDesign) -> Result<DesignFile, InputError> 
         }
     }
 
+    let warnings = unusual_values(src, &raw, &link, &payloads);
     Ok(DesignFile {
         name,
         description: raw.description.unwrap_or_default(),
@@ -613,7 +617,179 @@ fn validate(src: &TomlSource, raw: RawDesign) -> Result<DesignFile, InputError> 
         simulation,
         strength,
         fallback_material,
+        warnings,
     })
+}
+
+/// f1 outside this band (Hz) but inside [`FIRST_FREQUENCY_BAND_HZ`] is warned about: possible,
+/// but unusual for a robot link (the paper's is 1.9 Hz).
+pub const TYPICAL_FIRST_FREQUENCY_HZ: (f64, f64) = (0.5, 200.0);
+/// A payload over this many times the link's mass is warned about (the paper's: 9×).
+pub const HEAVY_PAYLOAD_RATIO: f64 = 50.0;
+/// A sag at the horizontal above this (rad) is warned about (refused above [`MAX_SAG_RAD`]):
+/// the small-deflection model's chord angles err by ~sag²/3 relative there.
+pub const LARGE_SAG_RAD: f64 = 0.1;
+/// l1 beyond this fraction of the link length is warned about.
+pub const FAR_L1_FRACTION: f64 = 0.9;
+/// Identified m_lg1 outside this fraction of `mass_kg` is warned about: for a uniform link it
+/// is 1/2 (G6); hardware shifts it, rarely this far.
+pub const M_LG1_FRACTION: (f64, f64) = (0.2, 0.8);
+/// `mass_kg` given with a geometry and off by more than this (relative, but under the 10 %
+/// that is refused) is warned about.
+pub const GEOMETRY_MASS_TOLERANCE: f64 = 0.02;
+
+/// The exact first frequency (Hz) with the tuned payload, motor clamped: the geometry's, or a
+/// uniform beam with EI and mass_kg (G10).
+fn first_frequency_hz(link: &Link, tuned: f64) -> Option<f64> {
+    match link.exact_first_frequency_hz() {
+        Some(f) => Some(f),
+        None => LinkGeometry::new(
+            link.length,
+            Beam::Direct {
+                ei: link.flexural_rigidity,
+                mass_per_length: link.mass / link.length,
+            },
+        )
+        .exact_first_frequency(tuned)
+        .ok()
+        .map(|w| w / std::f64::consts::TAU),
+    }
+}
+
+/// Values that are possible but unusual (issue: "refuse what cannot be physical; warn where a
+/// value is only unusual"). Each names its key and, where known, its line.
+fn unusual_values(
+    src: &TomlSource,
+    raw: &RawDesign,
+    link: &Link,
+    payloads: &[Payload],
+) -> Vec<Warning> {
+    let mut out = Vec::new();
+    let mut warn = |key: &str, at: Option<&S<f64>>, message: String| {
+        out.push(Warning {
+            file: src.path.clone(),
+            key: key.to_string(),
+            line: at.map(|v| src.line_of(v.span().start)),
+            message,
+        })
+    };
+    let l = &raw.link;
+    let tuned = payloads.iter().find(|p| p.tuned).map_or(0.0, |p| p.mass);
+    if let Some(f1) = first_frequency_hz(link, tuned) {
+        let (lo, hi) = TYPICAL_FIRST_FREQUENCY_HZ;
+        if !(lo..=hi).contains(&f1) {
+            let (key, at) = match (&l.flexural_rigidity_n_m2, &l.youngs_modulus_pa) {
+                (Some(v), _) => ("link.flexural_rigidity_n_m2", v),
+                (None, Some(v)) => ("link.youngs_modulus_pa", v),
+                _ => ("link.length_m", &l.length_m),
+            };
+            warn(
+                key,
+                Some(at),
+                format!(
+                    "EI = {:.6e} N·m² gives a first frequency of {f1:.4} Hz with the tuned {tuned} \
+                     kg payload (motor clamped), outside the {lo}–{hi} Hz usual for a robot link: \
+                     check EI's unit (N·m²) and the link's mass",
+                    link.flexural_rigidity
+                ),
+            );
+        }
+    }
+    if l.section.is_none() {
+        if let Some(m_lg1) = l.gravitational_mass_base_kg.as_ref() {
+            let ratio = m_lg1.get_ref() / link.mass;
+            let (lo, hi) = M_LG1_FRACTION;
+            if !(lo..=hi).contains(&ratio) {
+                warn(
+                    "link.gravitational_mass_base_kg",
+                    Some(m_lg1),
+                    format!(
+                        "m_lg1 = {} kg is {:.0} % of mass_kg = {} kg: the first moment of the \
+                         link's mass about O over l is 50 % of it for a uniform link (MODEL.md, \
+                         (G6)) and rarely outside {:.0}–{:.0} % with hardware: check mass_kg and \
+                         the lumped masses",
+                        m_lg1.get_ref(),
+                        100.0 * ratio,
+                        link.mass,
+                        100.0 * lo,
+                        100.0 * hi
+                    ),
+                );
+            }
+        }
+    } else if let Some(m) = &l.mass_kg {
+        let given = *m.get_ref();
+        let off = (given - link.mass).abs() / link.mass;
+        if off > GEOMETRY_MASS_TOLERANCE {
+            warn(
+                "link.mass_kg",
+                Some(m),
+                format!(
+                    "{given} kg is {:.1} % off the geometry's {:.6} kg (section, material and \
+                     hardware): is some hardware missing from [[link.hardware]], or a dimension \
+                     slightly off?",
+                    100.0 * off,
+                    link.mass
+                ),
+            );
+        }
+    }
+    let g = raw.gravity_m_per_s2.as_ref().map_or(9.81, |g| *g.get_ref());
+    for (i, p) in payloads.iter().enumerate() {
+        let at = raw.payload.get(i).map(|r| &r.mass_kg);
+        let key = format!("payload[{i}].mass_kg");
+        if link.mass > 0.0 && p.mass > HEAVY_PAYLOAD_RATIO * link.mass {
+            warn(
+                &key,
+                at,
+                format!(
+                    "{} kg is {:.0} × the link's {} kg: possible, but check the units of the \
+                     payload and of the link's mass",
+                    p.mass,
+                    p.mass / link.mass,
+                    link.mass
+                ),
+            );
+        }
+        let sag = g * link.length * link.length * (p.mass / 3.0 + link.mass / 8.0)
+            / link.flexural_rigidity;
+        if sag > LARGE_SAG_RAD {
+            warn(
+                &key,
+                at,
+                format!(
+                    "{} kg sags the link by about {:.1}° at the horizontal: the small-deflection \
+                     model loses accuracy beyond ~{:.0}° (a stiffer link, or check EI)",
+                    p.mass,
+                    sag.to_degrees(),
+                    LARGE_SAG_RAD.to_degrees()
+                ),
+            );
+        }
+    }
+    let far = FAR_L1_FRACTION * link.length;
+    let l1s = raw
+        .compensator
+        .iter()
+        .map(|c| ("compensator.l1_m", &c.l1_m))
+        .chain(raw.search.iter().map(|s| ("search.l1_max_m", &s.l1_max_m)));
+    for (key, v) in l1s {
+        let x = *v.get_ref();
+        if x > far {
+            warn(
+                key,
+                Some(v),
+                format!(
+                    "l1 = {x} m is {:.0} % of the link's {} m: the attachment point sits next \
+                     to the tip and the payload; possible, but check the value (l1 is measured \
+                     from the motor axis, in metres)",
+                    100.0 * x / link.length,
+                    link.length
+                ),
+            );
+        }
+    }
+    out
 }
 
 fn validate_duty(
@@ -1255,19 +1431,7 @@ fn validate_link(
         None => validate_identified_link(src, c, l, length)?,
     };
     // EI in the wrong unit shows as an absurd first frequency.
-    let f1 = match link.exact_first_frequency_hz() {
-        Some(f) => Some(f),
-        None => LinkGeometry::new(
-            length,
-            Beam::Direct {
-                ei: link.flexural_rigidity,
-                mass_per_length: link.mass / length,
-            },
-        )
-        .exact_first_frequency(tuned)
-        .ok()
-        .map(|w| w / std::f64::consts::TAU),
-    };
+    let f1 = first_frequency_hz(&link, tuned);
     if let Some(f1) = f1 {
         let (lo, hi) = FIRST_FREQUENCY_BAND_HZ;
         if !(lo..=hi).contains(&f1) {

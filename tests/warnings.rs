@@ -1,0 +1,109 @@
+//! Warnings: values that are possible but unusual load (and run) normally, each with a warning
+//! that names its key and line; the shipped designs give none; the exit code does not change.
+
+mod common;
+use common::*;
+
+use gravcomp::io::design::{load, Overrides};
+
+/// The shipped design `name` with `find` replaced by `replace`, loaded; its warnings.
+fn warnings_of(name: &str, edits: &[(&str, &str)]) -> Vec<gravcomp::error::Warning> {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = std::fs::read_to_string(repo_file(&format!("designs/{name}.toml"))).unwrap();
+    for (find, replace) in edits {
+        assert!(text.contains(find), "{find}");
+        text = text.replacen(find, replace, 1);
+    }
+    let path = dir.path().join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    load(&path, &Overrides::default()).unwrap().warnings
+}
+
+/// Exactly one warning, about `key`, naming it (with its line) in its text.
+fn assert_one(w: &[gravcomp::error::Warning], key: &str, says: &str) {
+    assert_eq!(w.len(), 1, "{w:?}");
+    let text = w[0].to_string();
+    assert_eq!(w[0].key, key);
+    assert!(w[0].line.is_some(), "{text}");
+    assert!(text.contains(key) && text.contains(says), "{text}");
+}
+
+#[test]
+fn shipped_designs_give_no_warning() {
+    assert!(warnings_of("cambera2018", &[]).is_empty());
+    assert!(warnings_of("aluminium_tube_1m2", &[]).is_empty());
+}
+
+#[test]
+fn unusual_values_are_warned_about_by_key() {
+    // EI × 2.4e4: f1 ≈ 1.88 Hz × √(2.4e4) ≈ 290 Hz, over the usual 200 Hz, under the refused
+    // 1 kHz.
+    let w = warnings_of(
+        "cambera2018",
+        &[(
+            "flexural_rigidity_n_m2 = 841.78",
+            "flexural_rigidity_n_m2 = 2.0e7",
+        )],
+    );
+    assert_one(&w, "link.flexural_rigidity_n_m2", "Hz");
+    // mass_kg = 0.9 kg: m_lg1 = 0.137 kg is 15 % of it (uniform link: 50 %).
+    let w = warnings_of("cambera2018", &[("mass_kg = 0.27", "mass_kg = 0.9")]);
+    assert_one(&w, "link.gravitational_mass_base_kg", "15 %");
+    // l1 = 1.9 m on a 2.02 m link (94 %).
+    let w = warnings_of("cambera2018", &[("\nl1_m = 0.250", "\nl1_m = 1.9")]);
+    assert_one(&w, "compensator.l1_m", "94 %");
+    // EI = 300 N·m²: 2.43 kg sags the link by g l² (m/3 + m_link/8)/EI = 0.1126 rad = 6.45°
+    // (2.13 kg: 0.099 rad, just under the 0.1 rad threshold).
+    let w = warnings_of(
+        "cambera2018",
+        &[(
+            "flexural_rigidity_n_m2 = 841.78",
+            "flexural_rigidity_n_m2 = 300",
+        )],
+    );
+    assert_one(&w, "payload[2].mass_kg", "6.5°");
+    // A 40 kg payload on the 0.77 kg tube (52 ×); its sag, 0.06 rad, is still small.
+    let w = warnings_of(
+        "aluminium_tube_1m2",
+        &[("mass_kg = 1.5\n", "mass_kg = 40.0\n")],
+    );
+    assert_one(&w, "payload[2].mass_kg", "× the link's");
+    // mass_kg given with the geometry, 5 % over it (refused beyond 10 %).
+    let w = warnings_of(
+        "aluminium_tube_1m2",
+        &[(
+            "material = \"aluminium-6061-t6\"\n",
+            "material = \"aluminium-6061-t6\"\nmass_kg = 0.8106\n",
+        )],
+    );
+    assert_one(&w, "link.mass_kg", "off the geometry");
+}
+
+#[test]
+fn a_warning_goes_to_stderr_and_json_and_keeps_exit_code_zero() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(repo_file("designs/cambera2018.toml"))
+        .unwrap()
+        .replacen("mass_kg = 0.27", "mass_kg = 0.9", 1);
+    let path = dir.path().join("d.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = bin()
+        .args(["evaluate", path.to_str().unwrap(), "--no-plots"])
+        .args(["--format", "json"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning: ") && err.contains("link.gravitational_mass_base_kg"),
+        "{err}"
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let w = json["warnings"].as_array().unwrap();
+    assert_eq!(w.len(), 1);
+    assert!(w[0]
+        .as_str()
+        .unwrap()
+        .contains("link.gravitational_mass_base_kg"));
+}
