@@ -458,21 +458,22 @@ pub fn identify(
             parameter: "inertial_mass_base_kg",
             reason: format!(
                 "frequencies fix only m_la1·a(λ) + m_la2·b(λ) (a = {a:.4}, b = {b:.4}), not \
-                 the split: a move record would"
+                 the split: give a move record, --dynamic MOVE.csv"
             ),
         });
     } else {
         missing.push(NotIdentifiable {
             parameter: "inertial_mass_base_kg",
             reason: "no frequencies: give --frequencies FREQ.csv (first frequencies, motor \
-                     clamped, no spring) for m_la1·a(λ) + m_la2·b(λ)"
+                     clamped, no spring) for m_la1·a(λ) + m_la2·b(λ), or a move record, \
+                     --dynamic MOVE.csv, for m_la1 and m_la2"
                 .into(),
         });
     }
     missing.push(NotIdentifiable {
         parameter: "inertial_mass_tip_kg",
-        reason: "rest poses and frequencies do not split the inertial masses: a move record \
-                 would"
+        reason: "rest poses and frequencies do not split the inertial masses: give a move \
+                 record, --dynamic MOVE.csv (t_s, theta_m_deg, gamma_coup_nm, gamma_a_nm)"
             .into(),
     });
     if est.flexural_rigidity_n_m2.is_none()
