@@ -11,8 +11,10 @@
 //! - [`dynamics`] (moves, simulation, the dynamic check, validation) and [`search`] (the
 //!   sweep) → [`evaluate`] (statics of one compensator) → [`ranking`] (the checks of ranked
 //!   designs);
+//! - [`tune`] (the as-built compensator from measurements) and [`assembly`] (the build sheet's
+//!   dimensions), both on the search's tuning;
 //! - [`study`]: one run's resolved inputs and the entry points [`run_evaluate`], [`run_sweep`],
-//!   [`run_simulate`], [`run_validate`];
+//!   [`run_simulate`], [`run_validate`], [`run_tune`];
 //! - [`plots`] (drawing over plain data) → [`report`] (renderers) → [`io`] (files in and out).
 //!
 //! The command line (`src/main.rs`, `src/cli/`) resolves its flags and the design file into a
@@ -20,6 +22,7 @@
 
 #![warn(missing_docs)]
 
+pub mod assembly;
 pub mod catalog;
 pub mod dynamics;
 pub mod error;
@@ -36,5 +39,8 @@ pub mod report;
 pub mod search;
 pub mod spring_life;
 pub mod study;
+pub mod tune;
 
-pub use study::{run_evaluate, run_simulate, run_sweep, run_validate, run_validate_static, Study};
+pub use study::{
+    run_evaluate, run_simulate, run_sweep, run_tune, run_validate, run_validate_static, Study,
+};

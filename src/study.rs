@@ -53,7 +53,16 @@
 
 use std::path::PathBuf;
 
+use crate::assembly::{build_sheet, BuildSheet, SheetInputs};
 use crate::catalog::Catalog;
+use crate::mechanism::Mechanism;
+use crate::search::objective::WeightedPayload;
+use crate::search::tuning::{robustness, Deviation, Robustness, TunedBuild, Tuner};
+use crate::search::Assessment;
+use crate::tune::{
+    as_built, fit_as_built, fit_springs, tested_deviation, AsBuiltFit, SpringFit,
+    SpringTestRecord, TorqueMeasurements,
+};
 use crate::dynamics::validate::{
     validate, validate_static, Measured, StaticMeasured, StaticValidation, Validation,
 };
@@ -493,4 +502,204 @@ pub fn run_validate(
     check_pose_range(study, &measured.path, &measured.theta_m)?;
     validate(&study.dynamic_setup(), spring, payload, measured)
         .map_err(|e| Error::internal_from("simulation of the measured run", e))
+}
+
+/// What `tune` is asked for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TuneRequest {
+    /// The compensator to tune: catalog springs.
+    pub compensator: FixedCompensator,
+    /// Static torques measured with it installed.
+    pub measured: Option<TorqueMeasurements>,
+    /// The delivered springs' tests, and the file they came from.
+    pub spring_test: Option<(PathBuf, Vec<SpringTestRecord>)>,
+}
+
+/// Everything `tune` found, ready to render.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TuneReport {
+    /// The compensator's label.
+    pub label: String,
+    /// The mechanism as designed.
+    pub mechanism: Mechanism,
+    /// Its statics as designed.
+    pub nominal: Assessment,
+    /// Each payload of the design file, tuned alone: (mass (kg), tuning).
+    pub payload_retune: Vec<(f64, TunedBuild)>,
+    /// The tolerance corners tuned.
+    pub robustness: Robustness,
+    /// The fit of the measured torques and the tuning of the arm as built.
+    pub measured: Option<(AsBuiltFit, TunedBuild)>,
+    /// Each tested spring's line and the tuning for the springs as tested.
+    pub spring_test: Option<(Vec<SpringFit>, TunedBuild)>,
+    /// The build sheet.
+    pub sheet: Option<BuildSheet>,
+}
+
+impl Study {
+    /// The search problem of this study (the tuner and the yield come from it).
+    pub fn search_problem(&self) -> SearchProblem<'_> {
+        SearchProblem {
+            platform: &self.platform,
+            poses: self.poses.grid(),
+            bounds: &self.bounds,
+            rod: self.rod,
+            config: &self.search,
+            materials: &self.materials,
+            strength: self.strength,
+            tolerances: self.tolerances,
+            adjustment: self.adjustment,
+        }
+    }
+
+    /// The build sheet's inputs.
+    pub fn sheet_inputs(&self) -> SheetInputs<'_> {
+        SheetInputs {
+            design: &self.name,
+            platform: &self.platform,
+            poses: &self.poses,
+            rod: self.rod,
+            adjustment: self.adjustment,
+        }
+    }
+}
+
+/// A tuner for payload `mass` alone.
+fn payload_tuner<'a>(study: &'a Study, mass: f64) -> Tuner<'a> {
+    Tuner::new(
+        &study.platform,
+        study.rod,
+        study.poses.grid(),
+        study.search.objective,
+        vec![WeightedPayload { mass, weight: 1.0 }],
+        study.adjustment,
+        study.search.tuning_step_deg,
+    )
+}
+
+/// Tune the requested compensator: every payload alone, every tolerance corner, and the arm as
+/// measured or the springs as tested.
+pub fn run_tune(study: &Study, request: &TuneRequest) -> Result<TuneReport, Error> {
+    let Compensator::Real(m) = request.compensator.compensator else {
+        return Err(study.input_error(
+            "compensator",
+            "tune adjusts catalog springs: give `compensator.part` (or --rank K of a sweep), not \
+             an ideal stiffness",
+        ));
+    };
+    let problem = study.search_problem();
+    let tuner = problem.tuner(study.search.tuning_step_deg);
+    let nominal = crate::search::assess(
+        &study.platform,
+        &study.poses.grid(),
+        m.spring(),
+        study.search.objective,
+    )
+    .map_err(|nc| {
+        study.input_error(
+            "compensator",
+            format!(
+                "the statics of the compensator fail at θm = {:.1}°",
+                nc.theta_m.to_degrees()
+            ),
+        )
+    })?;
+    let zero = Deviation::default();
+    let payload_retune = study
+        .platform
+        .payloads
+        .iter()
+        .map(|p| (p.mass, payload_tuner(study, p.mass).tune(&m, &zero)))
+        .collect();
+    let robustness = robustness(&tuner, &m, &study.tolerances);
+    let measured = match &request.measured {
+        None => None,
+        Some(data) => {
+            check_measured(study, data)?;
+            let fit = fit_as_built(&study.platform, &m, data).map_err(|e| {
+                InputError::new(&data.path, "coupling_torque_nm", e.to_string())
+            })?;
+            let built = as_built(&m, &fit);
+            Some((fit, tuner.tune(&built, &zero)))
+        }
+    };
+    let spring_test = match &request.spring_test {
+        None => None,
+        Some((path, records)) => {
+            if records.len() != m.count.total() {
+                return Err(InputError::new(
+                    path,
+                    "spring",
+                    format!(
+                        "the file tests {} spring(s); the design has {} ({} per side × {} sides)",
+                        records.len(),
+                        m.count.total(),
+                        m.count.per_side,
+                        m.count.sides
+                    ),
+                )
+                .into());
+            }
+            let fits = fit_springs(records, &m.rating)
+                .map_err(|msg| InputError::new(path, "force_n", msg))?;
+            let d = tested_deviation(&fits, &m.rating);
+            let b = tuner.tune(&m, &d);
+            Some((fits, b))
+        }
+    };
+    let sheet = study
+        .catalog
+        .parts
+        .iter()
+        .find(|p| p.rating == m.rating)
+        .map(|part| {
+            build_sheet(
+                &study.sheet_inputs(),
+                part,
+                &m,
+                nominal.worst_residual_nm,
+                Some(&robustness),
+            )
+        });
+    Ok(TuneReport {
+        label: request.compensator.label.clone(),
+        mechanism: m,
+        nominal,
+        payload_retune,
+        robustness,
+        measured,
+        spring_test,
+        sheet,
+    })
+}
+
+/// Measured rows must sit in the pose range, with a payload of the design file.
+fn check_measured(study: &Study, data: &TorqueMeasurements) -> Result<(), Error> {
+    check_pose_range(study, &data.path, &data.theta_m)?;
+    for (i, &kg) in data.payload_kg.iter().enumerate() {
+        if !study
+            .platform
+            .payloads
+            .iter()
+            .any(|p| (p.mass - kg).abs() <= 1e-6 * p.mass.max(1e-3))
+        {
+            let listed: Vec<String> = study
+                .platform
+                .payloads
+                .iter()
+                .map(|p| p.mass.to_string())
+                .collect();
+            return Err(InputError::new(
+                &data.path,
+                "payload_kg",
+                format!(
+                    "data row {}: {kg} kg is not a payload of the design file ({} kg)",
+                    i + 1,
+                    listed.join(", ")
+                ),
+            )
+            .into());
+        }
+    }
+    Ok(())
 }

@@ -8,3 +8,4 @@ pub mod measured;
 pub mod output;
 pub mod ranked;
 pub mod toml;
+pub mod tune;

@@ -5,11 +5,13 @@
 //! every quantity gravcomp reports (µm on metres, mN·m on N·m), without float noise such as
 //! 237.00000000000003.
 
+pub mod build_sheet;
 pub mod catalog;
 pub mod evaluate;
 pub mod identify;
 pub mod ranked;
 pub mod simulate;
+pub mod tune;
 pub mod tuning;
 pub mod validate;
 

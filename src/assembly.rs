@@ -1,0 +1,158 @@
+//! What the builder sets on the shop floor: the bill of materials and every dimension of one
+//! compensator, computed from plain data ([`BuildSheet`]); `report::build_sheet` writes it and
+//! `plots::assembly` draws it.
+//!
+//! The springs hang from a support at height H on the rod; the rope runs from their lower hook
+//! down the rod to the guide at l_s, then to B on the link (MODEL.md, "The real mechanism").
+//! With the turnbuckle at its set point the rope is ρ = H − h_w − L0 − l_s − c long whatever
+//! the pose (x = |AB| + c, (R1)): the hook moves, not the rope.
+
+use crate::catalog::SpringPart;
+use crate::mechanism::{Mechanism, RodLimits};
+use crate::model::Arm;
+use crate::platform::{Platform, PoseRange};
+use crate::search::tuning::{Adjustment, Robustness};
+
+/// Where the link is held while the rope is set.
+pub const ASSEMBLY_POSE_DEG: f64 = 180.0;
+
+/// The spring's length at one pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringLength {
+    /// θm (deg).
+    pub theta_m_deg: f64,
+    /// Spring length L0 + x, hooks included as the catalog lists them (m).
+    pub length_m: f64,
+    /// The pose is inside the design's range.
+    pub in_range: bool,
+}
+
+/// Everything on the build sheet, SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BuildSheet {
+    /// Design name.
+    pub design: String,
+    /// The part.
+    pub part: SpringPart,
+    /// The mechanism as designed (nominal settings).
+    pub mechanism: Mechanism,
+    /// Springs in all.
+    pub quantity: usize,
+    /// Height of the springs' support above the motor axis H (m): what the nominal build and
+    /// every tuned tolerance corner need, rounded up to 5 mm.
+    pub support_height_m: f64,
+    /// The rod limit of the design file (m).
+    pub rod_height_limit_m: f64,
+    /// Hooks, shackles and rope ends along the rod h_w (m).
+    pub hardware_allowance_m: f64,
+    /// Rope from the spring's lower hook to B, turnbuckle at its set point (m).
+    pub rope_length_m: f64,
+    /// The spring's length at 90°, 180° and 270° (tuned payload, deflection included).
+    pub spring_lengths: Vec<SpringLength>,
+    /// What can be adjusted.
+    pub adjustment: Adjustment,
+    /// Rope changes the tolerance corners need: (most shortening, most lengthening) (m).
+    pub rope_needed_m: (f64, f64),
+    /// Guide changes the corners need (m).
+    pub guide_needed_m: (f64, f64),
+    /// The worst residual as designed (N·m).
+    pub nominal_residual_nm: f64,
+    /// The tuned residual over the tolerance corners (N·m), and whether every corner tunes.
+    pub tuned: Option<(f64, bool)>,
+    /// The tuned payload (kg).
+    pub tuned_payload_kg: f64,
+    /// Link length (m).
+    pub link_length_m: f64,
+    /// Pose range (deg).
+    pub range_deg: (f64, f64),
+}
+
+/// The inputs of a build sheet.
+#[derive(Debug, Clone, Copy)]
+pub struct SheetInputs<'a> {
+    /// Design name.
+    pub design: &'a str,
+    /// The arm.
+    pub platform: &'a Platform,
+    /// The pose range.
+    pub poses: &'a PoseRange,
+    /// The rod.
+    pub rod: RodLimits,
+    /// What can be adjusted.
+    pub adjustment: Adjustment,
+}
+
+/// The build sheet of `m` (catalog part `part`) with its nominal worst residual and, if known,
+/// its tuned corners.
+pub fn build_sheet(
+    inputs: &SheetInputs,
+    part: &SpringPart,
+    m: &Mechanism,
+    nominal_residual_nm: f64,
+    robustness: Option<&Robustness>,
+) -> BuildSheet {
+    let p = inputs.platform;
+    let tuned = p.tuned_payload();
+    let arm = Arm::new(&p.link, p.gravity, tuned.mass, m.spring());
+    let rope_at = |deg: f64| {
+        let th = deg.to_radians();
+        let theta_a = arm.solve_static(th, None).map_or(th, |s| s.theta_a);
+        m.spring().length_ab(theta_a)
+    };
+    let (lo, hi) = (inputs.poses.from_deg, inputs.poses.to_deg);
+    let spring_lengths = [90.0, 180.0, 270.0]
+        .map(|deg| SpringLength {
+            theta_m_deg: deg,
+            length_m: m.rating.free_length + m.extension(rope_at(deg)),
+            in_range: (lo..=hi).contains(&deg),
+        })
+        .to_vec();
+    // The rod must carry the longest spring of the nominal build and of every tuned corner.
+    let grid = inputs.poses.grid();
+    let (_, r_hi) = crate::search::objective::rigid_rope_range(m.l1, m.l_s, &grid);
+    let mut need = m.usage(r_hi, r_hi, &inputs.rod).rod_height_m;
+    let (mut rope_needed, mut guide_needed) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
+    if let Some(r) = robustness {
+        for c in &r.corners {
+            if let Some(u) = c.usage {
+                need = need.max(u.rod_height_m);
+            }
+            if let Some(s) = c.setting {
+                let (dr, dg) = inputs.adjustment.lengths(s);
+                rope_needed = (rope_needed.0.min(dr), rope_needed.1.max(dr));
+                guide_needed = (guide_needed.0.min(dg), guide_needed.1.max(dg));
+            }
+        }
+    }
+    let support = ((need / 0.005).ceil() * 0.005).min(inputs.rod.height_limit.max(need));
+    let hw = inputs.rod.hardware_allowance;
+    BuildSheet {
+        design: inputs.design.to_string(),
+        part: part.clone(),
+        mechanism: *m,
+        quantity: m.count.total(),
+        support_height_m: support,
+        rod_height_limit_m: inputs.rod.height_limit,
+        hardware_allowance_m: hw,
+        rope_length_m: support - hw - m.rating.free_length - m.l_s - m.rope_offset(),
+        spring_lengths,
+        adjustment: inputs.adjustment,
+        rope_needed_m: rope_needed,
+        guide_needed_m: guide_needed,
+        nominal_residual_nm,
+        tuned: robustness.map(|r| (r.tuned_residual_nm, r.robust)),
+        tuned_payload_kg: tuned.mass,
+        link_length_m: p.link.length,
+        range_deg: (lo, hi),
+    }
+}
+
+impl BuildSheet {
+    /// The spring's length at the assembly pose (m).
+    pub fn spring_length_at_assembly_m(&self) -> f64 {
+        self.spring_lengths
+            .iter()
+            .find(|s| s.theta_m_deg == ASSEMBLY_POSE_DEG)
+            .map_or(f64::NAN, |s| s.length_m)
+    }
+}

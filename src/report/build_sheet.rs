@@ -1,0 +1,118 @@
+//! `build_sheet.md`: what to buy, every dimension to set, and how to tune, for one compensator.
+
+use crate::assembly::{BuildSheet, ASSEMBLY_POSE_DEG};
+
+fn mm(x: f64) -> String {
+    format!("{:.0} mm", x * 1e3)
+}
+
+/// The build sheet as Markdown.
+pub fn markdown(b: &BuildSheet) -> String {
+    let m = &b.mechanism;
+    let r = &m.rating;
+    let part = &b.part;
+    let a = &b.adjustment;
+    let mut s = format!("# Build sheet: {}\n\n", b.design);
+    s += &format!(
+        "{} {} ×{} per side on {} side(s). As designed the worst residual is {:.3} N·m",
+        part.vendor, part.part_number, m.count.per_side, m.count.sides, b.nominal_residual_nm
+    );
+    match b.tuned {
+        Some((t, robust)) => {
+            s += &format!(
+                "; built from stock springs and tuned as below, at most {t:.3} N·m over the \
+                 tolerance corners{}.\n\n",
+                if robust {
+                    ""
+                } else {
+                    " that can be tuned (some corners cannot: see the tune report)"
+                }
+            )
+        }
+        None => s += ".\n\n",
+    }
+    s += "## Bill of materials\n\n| item | vendor | part | qty | rate | initial tension | free length | OD | price |\n|---|---|---|---|---|---|---|---|---|\n";
+    s += &format!(
+        "| extension spring | {} | {} | {} | {:.1} N/m | {:.2} N | {:.1} mm | {} | {} |\n",
+        part.vendor,
+        part.part_number,
+        b.quantity,
+        r.rate,
+        r.initial_tension,
+        r.free_length * 1e3,
+        part.outer_diameter
+            .map_or("-".into(), |d| format!("{:.2} mm", d * 1e3)),
+        "not in the catalog",
+    );
+    s += &format!(
+        "| wire rope, turnbuckle (±{} travel), rope guide{} | | | {} | | | | | |\n\n",
+        mm(a.rope_range_m),
+        if a.guide_range_m > 0.0 {
+            format!(" on a slotted mount (±{} travel)", mm(a.guide_range_m))
+        } else {
+            String::new()
+        },
+        m.count.sides
+    );
+    s += "## Dimensions\n\nHeights are above the motor axis, on the vertical through it.\n\n";
+    s += &format!(
+        "- Guide height (l_s): {}\n- Attachment distance along the link (l1): {}\n",
+        mm(m.l_s),
+        mm(m.l1)
+    );
+    s += &format!(
+        "- Spring support on the rod (H): {} (rod limit {}; what the nominal build and every tuned corner need)\n",
+        mm(b.support_height_m),
+        mm(b.rod_height_limit_m)
+    );
+    s += &format!(
+        "- Hardware allowance between support and spring (hooks, shackles, rope ends): {}\n",
+        mm(b.hardware_allowance_m)
+    );
+    s += &format!(
+        "\nRope length: {:.0} mm\n\n(from the spring's lower hook down the rod to the guide, then to B; link held at θm = {ASSEMBLY_POSE_DEG}°, turnbuckle at its set point)\n\n",
+        b.rope_length_m * 1e3
+    );
+    s += &format!(
+        "- Turnbuckle set point: the middle of its travel, ±{} left each way (the tolerance corners need {} to {})\n",
+        mm(a.rope_range_m),
+        mm(b.rope_needed_m.0),
+        mm(b.rope_needed_m.1)
+    );
+    if a.guide_range_m > 0.0 {
+        s += &format!(
+            "- Guide slot: the middle, ±{} left each way (the corners need {} to {})\n",
+            mm(a.guide_range_m),
+            mm(b.guide_needed_m.0),
+            mm(b.guide_needed_m.1)
+        );
+    } else {
+        s += "- Guide: fixed\n";
+    }
+    s += &format!(
+        "- Spring length (hooks included, {} kg payload):",
+        b.tuned_payload_kg
+    );
+    for l in &b.spring_lengths {
+        s += &format!(
+            " {} at {:.0}°{};",
+            mm(l.length_m),
+            l.theta_m_deg,
+            if l.in_range { "" } else { " (outside the pose range)" }
+        );
+    }
+    s.pop();
+    s += "\n\n";
+    s += &format!(
+        "## Tuning at assembly\n\n\
+         1. Mount the guide at l_s, the support at H, the springs and the rope cut to the length above, turnbuckle and guide slot at their middles.\n\
+         2. Fit the {} kg payload. Hold the link at rest at three poses or more, at least 20° apart (e.g. 120°, 180°, 240°), approaching each from both sides and averaging (static friction).\n\
+         3. At each pose measure the coupling torque: with the strain gauge at the base, or from the motor current at rest, Γ = K_m n_r i_m, friction averaged out.\n\
+         4. Write them to a CSV `theta_m_deg,payload_kg,coupling_torque_nm` and run `gravcomp tune DESIGN --measured FILE` (with `--rank K` for a ranked design).\n\
+         5. Turn the turnbuckle by the `rope_change_mm` it reports (positive lengthens the rope: less spring extension) and move the guide by `guide_change_mm` (positive raises it).\n\
+         6. Measure again; repeat once if the residual is above the prediction.\n\n\
+         Delivered springs can also be tested before assembly (force at two lengths each, `spring,length_m,force_n`) and the tuning predicted with `--spring-test FILE`.\n",
+        b.tuned_payload_kg
+    );
+    s
+}

@@ -1,0 +1,270 @@
+//! `gravcomp tune` for people and scripts: every payload re-tuned, every tolerance corner, and
+//! the arm as measured or the springs as tested, each with the rope and guide changes.
+
+use serde::Serialize;
+
+use super::tuning::RetuneRow;
+use crate::search::tuning::{Adjustment, TunedBuild};
+use crate::study::{Study, TuneReport};
+
+/// The tuning of the arm as measured (`measured`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuredRow {
+    /// K as built (N/m).
+    pub stiffness_total_n_per_m: f64,
+    /// Its standard error (N/m); absent with two poses.
+    pub stiffness_total_std_n_per_m: Option<f64>,
+    /// e as built (m).
+    pub pre_extension_m: f64,
+    /// Its standard error (m); absent with two poses.
+    pub pre_extension_std_m: Option<f64>,
+    /// RMS of the fit's residual (N·m).
+    pub fit_rms_nm: f64,
+    /// Rope change from the as-built setting (mm; + lengthens).
+    pub rope_change_mm: Option<f64>,
+    /// Guide change from the as-built setting (mm; + raises).
+    pub guide_change_mm: Option<f64>,
+    /// Worst |Γcoup| predicted after the change (N·m).
+    pub predicted_worst_residual_nm: Option<f64>,
+    /// The change is inside the adjustment range.
+    pub within_range: bool,
+    /// Every spring limit holds after it.
+    pub within_ratings: bool,
+    /// What the estimate assumes.
+    pub assumes: &'static str,
+}
+
+/// One tested spring.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TestedSpringRow {
+    /// Its label.
+    pub spring: String,
+    /// Rate (N/m).
+    pub rate_n_per_m: f64,
+    /// Initial tension at the catalog's free length (N).
+    pub initial_tension_n: f64,
+    /// Length at zero force (m).
+    pub zero_force_length_m: f64,
+    /// Points tested.
+    pub points: usize,
+}
+
+/// The springs as tested, and their tuning (`spring_test`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpringTestRow {
+    /// Each spring.
+    pub springs: Vec<TestedSpringRow>,
+    /// Rope change from the nominal setting (mm).
+    pub rope_change_mm: Option<f64>,
+    /// Guide change (mm).
+    pub guide_change_mm: Option<f64>,
+    /// Worst |Γcoup| predicted (N·m).
+    pub predicted_worst_residual_nm: Option<f64>,
+    /// Inside the adjustment range.
+    pub within_range: bool,
+    /// Every spring limit holds.
+    pub within_ratings: bool,
+}
+
+/// The JSON of `tune`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TuneOutput {
+    /// Design name.
+    pub design: String,
+    /// The compensator tuned.
+    pub compensator: String,
+    /// Worst |Γcoup| as designed (N·m).
+    pub nominal_worst_residual_nm: f64,
+    /// Worst tuned objective over the corners that tune (N·m).
+    pub tuned_residual_nm: f64,
+    /// Every corner tunes within range and ratings.
+    pub robust: bool,
+    /// What can be adjusted.
+    pub adjustment: Adjustment,
+    /// Each payload of the design file, tuned alone.
+    pub payload_retune: Vec<RetuneRow>,
+    /// Each corner of the tolerance box, tuned.
+    pub tolerance_corners: Vec<RetuneRow>,
+    /// The arm as measured.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measured: Option<MeasuredRow>,
+    /// The springs as tested.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spring_test: Option<SpringTestRow>,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+fn change(b: &TunedBuild, a: &Adjustment) -> (Option<f64>, Option<f64>, Option<f64>) {
+    let l = b.setting.map(|s| a.lengths(s));
+    (
+        l.map(|l| l.0 * 1e3),
+        l.map(|l| l.1 * 1e3),
+        b.setting.map(|_| b.worst_residual_nm),
+    )
+}
+
+impl TuneOutput {
+    /// The output of a tune report.
+    pub fn new(study: &Study, r: &TuneReport) -> TuneOutput {
+        let a = &study.adjustment;
+        let tuned_mass = study.platform.tuned_payload().mass;
+        TuneOutput {
+            design: study.name.clone(),
+            compensator: r.label.clone(),
+            nominal_worst_residual_nm: r.nominal.worst_residual_nm,
+            tuned_residual_nm: r.robustness.tuned_residual_nm,
+            robust: r.robustness.robust,
+            adjustment: *a,
+            payload_retune: r
+                .payload_retune
+                .iter()
+                .map(|(m, b)| RetuneRow::new(b, a, *m, false))
+                .collect(),
+            tolerance_corners: r
+                .robustness
+                .corners
+                .iter()
+                .map(|b| RetuneRow::new(b, a, tuned_mass, true))
+                .collect(),
+            measured: r.measured.as_ref().map(|(fit, b)| {
+                let (rope, guide, worst) = change(b, a);
+                MeasuredRow {
+                    stiffness_total_n_per_m: fit.stiffness,
+                    stiffness_total_std_n_per_m: finite(fit.stiffness_std),
+                    pre_extension_m: fit.pre_extension,
+                    pre_extension_std_m: finite(fit.pre_extension_std),
+                    fit_rms_nm: fit.fit_rms_nm,
+                    rope_change_mm: rope,
+                    guide_change_mm: guide,
+                    predicted_worst_residual_nm: worst,
+                    within_range: b.within_range,
+                    within_ratings: b.within_ratings,
+                    assumes: "l1 and l_s as designed; the listed initial tension (for the limits only)",
+                }
+            }),
+            spring_test: r.spring_test.as_ref().map(|(fits, b)| {
+                let (rope, guide, worst) = change(b, a);
+                SpringTestRow {
+                    springs: fits
+                        .iter()
+                        .map(|f| TestedSpringRow {
+                            spring: f.spring.clone(),
+                            rate_n_per_m: f.rate,
+                            initial_tension_n: f.initial_tension,
+                            zero_force_length_m: f.zero_force_length,
+                            points: f.points,
+                        })
+                        .collect(),
+                    rope_change_mm: rope,
+                    guide_change_mm: guide,
+                    predicted_worst_residual_nm: worst,
+                    within_range: b.within_range,
+                    within_ratings: b.within_ratings,
+                }
+            }),
+        }
+    }
+}
+
+fn opt(x: Option<f64>, d: usize) -> String {
+    x.map_or("-".into(), |v| format!("{v:.d$}"))
+}
+
+fn yn(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "NO"
+    }
+}
+
+/// The tune report for people.
+pub fn table(o: &TuneOutput) -> String {
+    let mut s = format!(
+        "tune {} — {}\nas designed: worst |Γcoup| {:.4} N·m; tuned over the tolerance corners: {:.4} N·m, robust: {}\n",
+        o.design,
+        o.compensator,
+        o.nominal_worst_residual_nm,
+        o.tuned_residual_nm,
+        yn(o.robust)
+    );
+    s += &format!(
+        "adjustment: rope ±{:.0} mm in {} mm steps (+ lengthens), guide ±{:.0} mm in {} mm steps (+ raises)\n\n",
+        o.adjustment.rope_range_m * 1e3,
+        o.adjustment.rope_step_m * 1e3,
+        o.adjustment.guide_range_m * 1e3,
+        o.adjustment.guide_step_m * 1e3
+    );
+    s += "payload re-tune\n  mass   rope  guide  worst|Γ|  in range  in ratings\n  (kg)   (mm)   (mm)     (N·m)\n";
+    for p in &o.payload_retune {
+        s += &format!(
+            "{:>6} {:>6} {:>6} {:>9} {:>9} {:>11}\n",
+            p.mass_kg,
+            opt(p.rope_change_mm, 0),
+            opt(p.guide_change_mm, 0),
+            opt(p.worst_residual_nm, 4),
+            yn(p.within_range),
+            yn(p.within_ratings)
+        );
+    }
+    s += "\ntolerance corners (rate, initial tension, free length in %; l1, l_s in mm)\n  rate    F_i     L0    l1   l_s   rope  guide  worst|Γ|  in range  in ratings\n";
+    for c in &o.tolerance_corners {
+        let d = c.deviation.unwrap_or(super::tuning::DeviationRow {
+            rate_percent: 0.0,
+            initial_tension_percent: 0.0,
+            free_length_percent: 0.0,
+            l1_mm: 0.0,
+            l_s_mm: 0.0,
+        });
+        s += &format!(
+            "{:>6.1} {:>6.1} {:>6.1} {:>5.1} {:>5.1} {:>6} {:>6} {:>9} {:>9} {:>11}\n",
+            d.rate_percent,
+            d.initial_tension_percent,
+            d.free_length_percent,
+            d.l1_mm,
+            d.l_s_mm,
+            opt(c.rope_change_mm, 0),
+            opt(c.guide_change_mm, 0),
+            opt(c.worst_residual_nm, 4),
+            yn(c.within_range),
+            yn(c.within_ratings)
+        );
+    }
+    if let Some(m) = &o.measured {
+        s += &format!(
+            "\nas measured: K = {:.1} ± {} N/m, e = {:.2} ± {} mm (fit {:.3} N·m RMS; assumes {})\n  change the rope by {} mm and the guide by {} mm: worst |Γcoup| {} N·m (in range: {}, in ratings: {})\n",
+            m.stiffness_total_n_per_m,
+            opt(m.stiffness_total_std_n_per_m, 1),
+            m.pre_extension_m * 1e3,
+            opt(m.pre_extension_std_m.map(|x| x * 1e3), 2),
+            m.fit_rms_nm,
+            m.assumes,
+            opt(m.rope_change_mm, 0),
+            opt(m.guide_change_mm, 0),
+            opt(m.predicted_worst_residual_nm, 4),
+            yn(m.within_range),
+            yn(m.within_ratings)
+        );
+    }
+    if let Some(t) = &o.spring_test {
+        s += "\nsprings as tested\n";
+        for sp in &t.springs {
+            s += &format!(
+                "  {}: k = {:.1} N/m, F_i = {:.2} N at the listed free length ({} points)\n",
+                sp.spring, sp.rate_n_per_m, sp.initial_tension_n, sp.points
+            );
+        }
+        s += &format!(
+            "  change the rope by {} mm and the guide by {} mm: worst |Γcoup| {} N·m (in range: {}, in ratings: {})\n",
+            opt(t.rope_change_mm, 0),
+            opt(t.guide_change_mm, 0),
+            opt(t.predicted_worst_residual_nm, 4),
+            yn(t.within_range),
+            yn(t.within_ratings)
+        );
+    }
+    s
+}
