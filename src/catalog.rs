@@ -33,8 +33,48 @@ pub struct SpringPart {
     /// Coil, hooks and material for the stress check; `None` when the record lacks the wire
     /// or outer diameter.
     pub body: Option<SpringBody>,
+    /// What a package of the part cost, when the catalog gives it (`package_price_usd`,
+    /// `package_quantity`, `price_date`).
+    pub price: Option<PackagePrice>,
     /// Line of the record's `[[spring]]` header in the catalog file.
     pub line: usize,
+}
+
+/// A vendor's package price, with the date it was taken: prices change, and the catalog's are
+/// a snapshot (catalogs/SOURCES.md).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PackagePrice {
+    /// Price of one package (USD).
+    pub usd_per_package: f64,
+    /// Springs in one package (≥ 1).
+    pub quantity: u32,
+    /// When the price was taken: "YYYY", "YYYY-MM" or "YYYY-MM-DD".
+    pub date: String,
+}
+
+impl PackagePrice {
+    /// Price of one spring: the package price over its quantity (USD).
+    pub fn unit_price_usd(&self) -> f64 {
+        self.usd_per_package / f64::from(self.quantity)
+    }
+
+    /// The year of [`date`](Self::date) (its first four characters).
+    pub fn year(&self) -> &str {
+        self.date.get(..4).unwrap_or(&self.date)
+    }
+}
+
+impl std::fmt::Display for PackagePrice {
+    /// "USD 13.38 per 5 (2022 price)".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "USD {:.2} per {} ({} price)",
+            self.usd_per_package,
+            self.quantity,
+            self.year()
+        )
+    }
 }
 
 /// A validated catalog.

@@ -41,6 +41,7 @@
 //!     hook_r1: None,
 //!     hook_r2: None,
 //!     body: None, // no wire data: no stress check
+//!     price: None,
 //!     line: 0,
 //! };
 //! study.catalog = Catalog::from_parts(vec![part("STRONG", 300.0), part("WEAK", 1.0)]);

@@ -525,6 +525,7 @@ fn a_spring_that_fails_fatigue_ranks_after_a_slightly_worse_one_that_passes() {
                 hook: Hook::machine_default(&coil),
                 material: music_wire,
             }),
+            price: None,
             line: 0,
         }
     };
@@ -825,6 +826,7 @@ fn a_thin_strip_at_l_s_min_is_found() {
         hook_r1: None,
         hook_r2: None,
         body: None,
+        price: None,
         line: 0,
     };
     let catalog = Catalog::from_parts(vec![p]);

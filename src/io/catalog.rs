@@ -10,7 +10,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use super::toml::{TomlSource, PLAUSIBLE};
-use crate::catalog::{Catalog, SpringPart};
+use crate::catalog::{Catalog, PackagePrice, SpringPart};
 use crate::error::{Error, InputError};
 use crate::materials::MaterialTable;
 use crate::mechanism::SpringRating;
@@ -77,6 +77,9 @@ struct RawSpring {
     hook_r2_m: Option<S<f64>>,
     provenance: Option<String>,
     consistency_note: Option<String>,
+    package_price_usd: Option<S<f64>>,
+    package_quantity: Option<S<i64>>,
+    price_date: Option<S<String>>,
 }
 
 /// Load and validate. With `skip_invalid`, bad records are left out and listed in
@@ -369,6 +372,54 @@ fn validate(
         _ => None,
     };
     optional("max_extended_length_m", &r.max_extended_length_m)?;
+    let price = match (&r.package_price_usd, &r.package_quantity, &r.price_date) {
+        (None, None, None) => None,
+        (Some(_), Some(q), Some(d)) => {
+            let usd_per_package = positive("package_price_usd", &r.package_price_usd)?;
+            let quantity = u32::try_from(*q.get_ref())
+                .ok()
+                .filter(|&n| n > 0)
+                .ok_or_else(|| {
+                    err_at(
+                        "package_quantity",
+                        Some(q.span()),
+                        format!(
+                            "must be a whole number of springs ≥ 1 (got {})",
+                            q.get_ref()
+                        ),
+                    )
+                })?;
+            let date = d.get_ref().trim().to_string();
+            if !is_price_date(&date) {
+                return Err(err_at(
+                    "price_date",
+                    Some(d.span()),
+                    format!("must be a date YYYY, YYYY-MM or YYYY-MM-DD (got {date:?})"),
+                ));
+            }
+            Some(PackagePrice {
+                usd_per_package,
+                quantity,
+                date,
+            })
+        }
+        (p, q, d) => {
+            let missing = [
+                ("package_price_usd", p.is_none()),
+                ("package_quantity", q.is_none()),
+                ("price_date", d.is_none()),
+            ]
+            .into_iter()
+            .find(|(_, m)| *m)
+            .map_or("package_price_usd", |(k, _)| k);
+            return Err(err_at(
+                missing,
+                None,
+                "missing: a price needs all of package_price_usd, package_quantity and price_date"
+                    .into(),
+            ));
+        }
+    };
     let _ = (&r.free_length_definition, &r.source_row, &r.provenance);
     Ok(SpringPart {
         vendor,
@@ -388,8 +439,24 @@ fn validate(
         hook_r1,
         hook_r2,
         body,
+        price,
         line: src.line_of(header_span.start),
     })
+}
+
+/// "YYYY", "YYYY-MM" or "YYYY-MM-DD", month 01–12 and day 01–31.
+fn is_price_date(s: &str) -> bool {
+    let parts: Vec<&str> = s.split('-').collect();
+    let digits = |p: &str, n: usize| p.len() == n && p.bytes().all(|b| b.is_ascii_digit());
+    let in_range = |p: &str, hi: u32| p.parse::<u32>().is_ok_and(|v| (1..=hi).contains(&v));
+    match parts.as_slice() {
+        [y] => digits(y, 4),
+        [y, m] => digits(y, 4) && digits(m, 2) && in_range(m, 12),
+        [y, m, d] => {
+            digits(y, 4) && digits(m, 2) && in_range(m, 12) && digits(d, 2) && in_range(d, 31)
+        }
+        _ => false,
+    }
 }
 
 #[cfg(test)]
@@ -448,5 +515,43 @@ max_load_n = 50.0
         assert_eq!(c.problems.len(), 2);
         assert!(c.problems[0].message.contains("duplicate"));
         assert_eq!(c.problems[1].key, "spring[2].rate_n_per_m");
+    }
+
+    #[test]
+    fn a_price_needs_all_three_keys_and_sane_values() {
+        let priced = GOOD.replace(
+            "max_load_n = 50.0\n",
+            "max_load_n = 50.0\npackage_price_usd = 13.38\npackage_quantity = 5\nprice_date = \"2022-12\"\n",
+        );
+        let c = load(&priced);
+        assert!(c.problems.is_empty(), "{:?}", c.problems);
+        let p = c.parts[0].price.as_ref().unwrap();
+        assert_eq!(p.usd_per_package, 13.38);
+        assert_eq!(p.quantity, 5);
+        assert!((p.unit_price_usd() - 13.38 / 5.0).abs() < 1e-12);
+        assert_eq!(p.to_string(), "USD 13.38 per 5 (2022 price)");
+        assert!(load(GOOD).parts[0].price.is_none());
+        for (find, replace, key, line) in [
+            ("= 13.38", "= -13.38", "package_price_usd", 10),
+            ("= 13.38", "= nan", "package_price_usd", 10),
+            ("= 13.38", "= 0.0", "package_price_usd", 10),
+            ("quantity = 5", "quantity = 0", "package_quantity", 11),
+            ("quantity = 5", "quantity = -2", "package_quantity", 11),
+            ("\"2022-12\"", "\"Dec 2022\"", "price_date", 12),
+            ("\"2022-12\"", "\"2022-13\"", "price_date", 12),
+            ("price_date = \"2022-12\"\n", "", "price_date", 2),
+            ("package_quantity = 5\n", "", "package_quantity", 2),
+        ] {
+            let c = load(&priced.replace(find, replace));
+            assert!(c.parts.is_empty(), "{replace}");
+            let e = &c.problems[0];
+            assert_eq!(
+                e.key,
+                format!("spring[0].{key}"),
+                "{replace}: {}",
+                e.message
+            );
+            assert_eq!(e.location.as_ref().unwrap().line, line, "{replace}");
+        }
     }
 }

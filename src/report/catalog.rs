@@ -49,8 +49,65 @@ pub fn summary(cat: &Catalog, table: &MaterialTable) -> String {
             "  extension limited by max load (usable = (max load − initial tension)/rate): {limited}\n"
         );
         s += &format!("  records with a consistency_note: {noted}\n");
+        s += &price_summary(cat);
     }
     s += &strength_summary(cat, table);
+    s
+}
+
+/// How many parts carry a price, the range of their unit prices, and the price dates.
+fn price_summary(cat: &Catalog) -> String {
+    let priced: Vec<_> = cat.parts.iter().filter_map(|p| p.price.as_ref()).collect();
+    if priced.is_empty() {
+        return "  priced records: 0\n".into();
+    }
+    let (lo, hi) = priced
+        .iter()
+        .map(|p| p.unit_price_usd())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        });
+    let dates: std::collections::BTreeSet<&str> = priced.iter().map(|p| p.date.as_str()).collect();
+    format!(
+        "  priced records: {} (USD {lo:.2} – {hi:.2} per spring; prices of {}; check the vendor for today's)\n",
+        priced.len(),
+        dates.into_iter().collect::<Vec<_>>().join(", ")
+    )
+}
+
+/// One part, for people: ratings, wire, price with its date, source (`gravcomp catalog show`).
+pub fn part_details(p: &SpringPart) -> String {
+    let r = &p.rating;
+    let mm = |x: Option<f64>| x.map_or("–".to_string(), |v| format!("{:.2} mm", v * 1e3));
+    let mut s = format!("{} {} (line {})\n", p.vendor, p.part_number, p.line);
+    s += &format!("  rate: {} N/m\n", r.rate);
+    s += &format!("  initial tension: {} N\n", r.initial_tension);
+    s += &format!("  free length: {:.1} mm\n", r.free_length * 1e3);
+    s += &format!(
+        "  max extension: {:.1} mm listed, {:.1} mm usable; max load {} N\n",
+        r.max_extension * 1e3,
+        r.usable_extension() * 1e3,
+        r.max_load
+    );
+    s += &format!(
+        "  outer diameter: {}; wire: {}; material: {}\n",
+        mm(p.outer_diameter),
+        mm(p.wire_diameter),
+        p.material.as_deref().unwrap_or("–")
+    );
+    s += &match &p.price {
+        Some(price) => format!(
+            "  price: {price} = USD {:.2} per spring\n",
+            price.unit_price_usd()
+        ),
+        None => "  price: not in the catalog\n".into(),
+    };
+    if let Some(n) = &p.consistency_note {
+        s += &format!("  consistency note: {n}\n");
+    }
+    if let Some(src) = &p.source {
+        s += &format!("  source: {src}\n");
+    }
     s
 }
 
