@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 
 use serde::Serialize;
 
+use crate::mechanism::{Compensator, RodLimits, Usage, Violation};
 use crate::model::{Arm, LoopState, NoConvergence, Spring};
 use crate::platform::geometry::{Beam, LinkGeometry};
 use crate::platform::{Link, LinkMasses, LumpedMasses, Platform, PoseGrid};
@@ -111,6 +112,77 @@ pub struct Evaluation {
     pub link: LinkSummary,
     /// One entry per payload.
     pub payloads: Vec<PayloadEvaluation>,
+    /// The rope length |AB| at its extremes over every payload and pose, deflection included.
+    pub rope: RopeRange,
+    /// How hard the catalog springs work over the same payloads and poses; `None` for an ideal
+    /// spring, which has no rating (or before [`Evaluation::check_ratings`]); left out of the
+    /// JSON then.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spring_ratings: Option<RatingCheck>,
+    /// The limits broken over every payload and pose: the rating and the rod for catalog
+    /// springs (slack, over_extension, over_load, rod_height), that it never pushes for an
+    /// ideal spring. Empty when all hold, and until [`Evaluation::check_ratings`] has run
+    /// (`run_evaluate` always runs it).
+    pub violations: Vec<Violation>,
+}
+
+/// Where the rope |AB| is shortest or longest.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RopeExtreme {
+    /// |AB| (m), with the link's deflection (B at chord angle θa, MODEL.md).
+    pub length_m: f64,
+    /// The payload (kg).
+    pub mass_kg: f64,
+    /// The pose θm (deg).
+    pub theta_m_deg: f64,
+}
+
+/// The rope length's extremes over every payload and pose.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RopeRange {
+    /// Shortest |AB|: the spring's smallest extension (slack check).
+    pub shortest: RopeExtreme,
+    /// Longest |AB|: its largest extension and force (extension, load and rod checks).
+    pub longest: RopeExtreme,
+}
+
+/// The catalog springs against their rating and the rod (MODEL.md, "The real mechanism").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RatingCheck {
+    /// The part and count, e.g. "McMaster-Carr 9654K497 ×1/side ×2 sides".
+    pub part: String,
+    /// One spring's extension and force range, the share of its usable extension and rated
+    /// load, and the rod height needed, over the rope range of [`Evaluation::rope`].
+    pub usage: Usage,
+    /// The spring's usable extension: min(listed, (max load − F_i)/k_i) (m).
+    pub usable_extension_m: f64,
+    /// The spring's rated maximum load (N).
+    pub max_load_n: f64,
+    /// The rod's height limit above the motor axis (m).
+    pub rod_height_limit_m: f64,
+    /// The smallest extension allowed (m).
+    pub slack_margin_m: f64,
+}
+
+impl Evaluation {
+    /// Check `compensator` (`label` names it) against its rating and the `rod` over the rope
+    /// range of every payload and pose: fills [`spring_ratings`](Self::spring_ratings) for
+    /// catalog springs and [`violations`](Self::violations) for both kinds.
+    pub fn check_ratings(&mut self, compensator: &Compensator, label: &str, rod: &RodLimits) {
+        let (lo, hi) = (self.rope.shortest.length_m, self.rope.longest.length_m);
+        self.violations = compensator.violations(lo, hi, rod);
+        self.spring_ratings = match compensator {
+            Compensator::Real(m) => Some(RatingCheck {
+                part: label.to_string(),
+                usage: m.usage(lo, hi, rod),
+                usable_extension_m: m.rating.usable_extension(),
+                max_load_n: m.rating.max_load,
+                rod_height_limit_m: rod.height_limit,
+                slack_margin_m: rod.slack_margin,
+            }),
+            Compensator::Ideal(_) => None,
+        };
+    }
 }
 
 /// The four lumped masses at one l1 (kg).
@@ -225,6 +297,15 @@ pub fn evaluate(
     spring: Spring,
 ) -> Result<Evaluation, EvaluateError> {
     let mut payloads = Vec::with_capacity(platform.payloads.len());
+    let extreme = |length_m| RopeExtreme {
+        length_m,
+        mass_kg: f64::NAN,
+        theta_m_deg: f64::NAN,
+    };
+    let mut rope = RopeRange {
+        shortest: extreme(f64::INFINITY),
+        longest: extreme(f64::NEG_INFINITY),
+    };
     for p in &platform.payloads {
         let arm = Arm::new(&platform.link, platform.gravity, p.mass, spring);
         let bare = arm.with_spring(Spring::none(spring.l1));
@@ -236,6 +317,20 @@ pub fn evaluate(
             .iter()
             .max_by(|a, b| a.gamma_coup.abs().total_cmp(&b.gamma_coup.abs()))
             .expect("a pose grid has at least one pose");
+        for c in &comp {
+            let d = spring.length_ab(c.theta_a);
+            let here = RopeExtreme {
+                length_m: d,
+                mass_kg: p.mass,
+                theta_m_deg: c.theta_m.to_degrees(),
+            };
+            if d < rope.shortest.length_m {
+                rope.shortest = here;
+            }
+            if d > rope.longest.length_m {
+                rope.longest = here;
+            }
+        }
         let curve = comp
             .iter()
             .zip(&none)
@@ -266,6 +361,9 @@ pub fn evaluate(
         outside_identified_model: platform.link.outside_identified_model(spring.l1),
         link: link_summary(platform, spring.l1),
         payloads,
+        rope,
+        spring_ratings: None,
+        violations: Vec::new(),
     };
     let finite = eval.payloads.iter().all(|p| {
         let a = &p.at_180deg;
@@ -285,7 +383,8 @@ pub fn evaluate(
                 .iter(),
         )
         .all(|x| x.is_finite())
-    });
+    }) && rope.shortest.length_m.is_finite()
+        && rope.longest.length_m.is_finite();
     if !finite {
         return Err(EvaluateError::NonFinite);
     }

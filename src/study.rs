@@ -309,9 +309,13 @@ impl Study {
     }
 }
 
-/// The statics of the study's compensator for every payload.
+/// The statics of the study's compensator for every payload, and its spring ratings and the
+/// rod checked over every payload and pose (deflection included).
 pub fn run_evaluate(study: &Study) -> Result<Evaluation, Error> {
-    study.evaluate_spring(study.fixed_compensator()?.compensator.spring())
+    let fixed = study.fixed_compensator()?;
+    let mut eval = study.evaluate_spring(fixed.compensator.spring())?;
+    eval.check_ratings(&fixed.compensator, &fixed.label, &study.rod);
+    Ok(eval)
 }
 
 /// How many ranked designs the sweep's residual plot shows.

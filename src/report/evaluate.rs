@@ -1,6 +1,6 @@
 //! `evaluate`'s table and residual plot.
 
-use crate::evaluate::{CurvePoint, Evaluation, LinkSummary, MassesRow};
+use crate::evaluate::{CurvePoint, Evaluation, LinkSummary, MassesRow, RopeExtreme};
 use crate::plots::{ResidualPanel, ResidualPlot, Series, SeriesKind};
 
 /// The residual-torque plot: per payload, the uncompensated curve and the design file's
@@ -100,7 +100,56 @@ pub fn render_table(e: &Evaluation) -> String {
             p.first_frequency_hz,
         ));
     }
+    s.push_str(&ratings_block(e));
     s.push_str(&link_block(&e.link, c.l1_m));
+    s
+}
+
+/// The rope range, the springs' usage against their rating and the rod, and the broken limits,
+/// over every payload and pose with the link's deflection.
+fn ratings_block(e: &Evaluation) -> String {
+    let at = |x: &RopeExtreme| {
+        format!(
+            "{:.4} m ({:.2} kg, θm {:.1}°)",
+            x.length_m, x.mass_kg, x.theta_m_deg
+        )
+    };
+    let mut s = format!(
+        "rope |AB| over every payload and pose (deflection included): {} – {}\n",
+        at(&e.rope.shortest),
+        at(&e.rope.longest)
+    );
+    match &e.spring_ratings {
+        Some(r) => {
+            let u = &r.usage;
+            s.push_str(&format!("springs {} (per spring):\n", r.part));
+            s.push_str(&format!(
+                "  extension {:.4} – {:.4} m, {:.1} % of the usable {:.4} m (slack margin {} m)\n",
+                u.extension_min_m,
+                u.extension_max_m,
+                u.extension_used_percent,
+                r.usable_extension_m,
+                r.slack_margin_m
+            ));
+            s.push_str(&format!(
+                "  force up to {:.2} N, {:.1} % of the rated {} N\n",
+                u.force_max_n, u.load_used_percent, r.max_load_n
+            ));
+            s.push_str(&format!(
+                "  rod height needed {:.3} m of the {} m limit\n",
+                u.rod_height_m, r.rod_height_limit_m
+            ));
+        }
+        None => s.push_str("ideal spring: no rating to check\n"),
+    }
+    if e.violations.is_empty() {
+        s.push_str("limits: all hold\n");
+    } else {
+        s.push_str("limits: FAILS\n");
+        for v in &e.violations {
+            s.push_str(&format!("  - {v}\n"));
+        }
+    }
     s
 }
 
