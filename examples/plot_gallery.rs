@@ -73,8 +73,31 @@ fn run() -> Result<(), Error> {
         names::TRADEOFF,
         timed("tradeoff", || plots::tradeoff(&synthetic_sweep()))?,
     )?;
+    write(
+        names::ASSEMBLY,
+        timed("assembly", || plots::assembly(&paper_assembly()))?,
+    )?;
     println!("wrote {}", dir.path.display());
     Ok(())
+}
+
+/// The paper's geometry (l1 = 0.25 m, l_s = 0.30 m, 2.02 m link) with one McMaster 9654K497
+/// per side (L0 381 mm, OD 50.8 mm) on a 1.2 m rod, assembled at 180°.
+fn paper_assembly() -> plots::AssemblyDrawing {
+    plots::AssemblyDrawing {
+        title: "cambera2018: assembly at θm = 180°".into(),
+        link_length_m: 2.02,
+        l1_m: 0.25,
+        guide_height_m: 0.30,
+        rod_height_m: 1.2,
+        hardware_allowance_m: 0.05,
+        spring_free_length_m: 0.381,
+        spring_outer_diameter_m: Some(0.0508),
+        springs_per_side: 1,
+        rope_offset_m: 0.02,
+        assembly_pose_deg: 180.0,
+        range_deg: (90.0, 270.0),
+    }
 }
 
 /// A 180° → 135° move in 2 s (7th-order polynomial), then 1 s of rest; the tip lags and rings at

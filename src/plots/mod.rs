@@ -13,9 +13,11 @@
 //! | `simulation.png`, `simulation.svg` | [`simulation`] | `simulate` |
 //! | `tradeoff.png`, `tradeoff.svg` | [`tradeoff`] | `sweep` |
 //! | `goodman.png`, `goodman.svg` | [`goodman`] | `sweep` |
+//! | `assembly.png`, `assembly.svg` | [`assembly`] | `sweep` (rank 1) and `tune` |
 //!
 //! The stems are the constants in [`names`].
 
+mod assembly;
 mod chart;
 pub mod font;
 mod goodman;
@@ -26,6 +28,7 @@ mod simulation;
 mod style;
 mod tradeoff;
 
+pub use assembly::{assembly, AssemblyDrawing};
 pub use goodman::{goodman, GoodmanPlot, GoodmanPoint};
 pub use render::Rendered;
 pub use residual::{residual_torque, ResidualPanel, ResidualPlot, Series, SeriesKind};
@@ -42,4 +45,6 @@ pub mod names {
     pub const TRADEOFF: &str = "tradeoff";
     /// The Goodman diagram of the top designs' springs.
     pub const GOODMAN: &str = "goodman";
+    /// The build sheet's to-scale assembly drawing.
+    pub const ASSEMBLY: &str = "assembly";
 }
