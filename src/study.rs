@@ -41,6 +41,7 @@
 //!     hook_r1: None,
 //!     hook_r2: None,
 //!     body: None, // no wire data: no stress check
+//!     price: None,
 //!     line: 0,
 //! };
 //! study.catalog = Catalog::from_parts(vec![part("STRONG", 300.0), part("WEAK", 1.0)]);
@@ -327,9 +328,12 @@ impl Study {
     }
 }
 
-/// The statics of the study's compensator for every payload.
+/// The statics of the study's compensator for every payload, and its spring ratings and the
+/// rod checked over every payload and pose (deflection included).
 pub fn run_evaluate(study: &Study) -> Result<Evaluation, Error> {
-    let mut eval = study.evaluate_spring(study.fixed_compensator()?.compensator.spring())?;
+    let fixed = study.fixed_compensator()?;
+    let mut eval = study.evaluate_spring(fixed.compensator.spring())?;
+    eval.check_ratings(&fixed.compensator, &fixed.label, &study.rod);
     eval.warnings = study.warnings.iter().map(|w| w.to_string()).collect();
     Ok(eval)
 }
