@@ -34,7 +34,10 @@ fn main() {
         };
         let t = Instant::now();
         let r = search::sweep(&problem, &study.catalog, &Hooks::none()).expect("sweep");
-        println!("sweep, rank_by {rank_by:?}: {:.3} s", t.elapsed().as_secs_f64());
+        println!(
+            "sweep, rank_by {rank_by:?}: {:.3} s",
+            t.elapsed().as_secs_f64()
+        );
         let tuner = problem.tuner(5.0);
         let coarse = problem.tuner(10.0);
         let corners = study.tolerances.corners();

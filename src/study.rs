@@ -56,14 +56,6 @@ use std::path::PathBuf;
 
 use crate::assembly::{build_sheet, BuildSheet, SheetInputs};
 use crate::catalog::Catalog;
-use crate::mechanism::Mechanism;
-use crate::search::objective::WeightedPayload;
-use crate::search::tuning::{robustness, Deviation, Robustness, TunedBuild, Tuner};
-use crate::search::Assessment;
-use crate::tune::{
-    as_built, fit_as_built, fit_springs, tested_deviation, AsBuiltFit, SpringFit,
-    SpringTestRecord, TorqueMeasurements,
-};
 use crate::dynamics::validate::{
     validate, validate_static, Measured, StaticMeasured, StaticValidation, Validation,
 };
@@ -71,15 +63,23 @@ use crate::dynamics::{run_move, DynamicSetup, Move, MoveRun, SimulationSettings}
 use crate::error::{Error, InputError};
 use crate::evaluate::{evaluate, EvaluateError, Evaluation};
 use crate::materials::MaterialTable;
+use crate::mechanism::Mechanism;
 use crate::mechanism::{Compensator, RodLimits};
 use crate::model::{Arm, Spring};
 use crate::platform::{IdentifiedMasses, Link, Motor, Payload, Platform, PoseRange};
 use crate::ranking::{check, check_and_rank, CheckedDesign, DynamicSummary, RankingSetup};
+use crate::search::objective::WeightedPayload;
+use crate::search::tuning::{robustness, Deviation, Robustness, TunedBuild, Tuner};
 use crate::search::tuning::{Adjustment, Tolerances};
+use crate::search::Assessment;
 use crate::search::{
     sweep, Cancelled, Hooks, SearchBounds, SearchConfig, SearchProblem, SweepResult,
 };
 use crate::spring_life::StrengthLimits;
+use crate::tune::{
+    as_built, fit_as_built, fit_springs, tested_deviation, AsBuiltFit, SpringFit, SpringTestRecord,
+    TorqueMeasurements,
+};
 
 /// The design file's compensator, resolved: an ideal spring or catalog springs, and its label.
 #[derive(Debug, Clone, PartialEq)]
@@ -356,23 +356,15 @@ pub struct SweepReport {
     pub best: Vec<Evaluation>,
     /// The #1 design's simulation (tuned payload, first move).
     pub rank1_run: Option<MoveRun>,
+    /// The #1 design's build sheet.
+    pub sheet: Option<BuildSheet>,
 }
 
 /// The search over the study's catalog, the dynamic and tolerance checks of its best designs
 /// and the curves the report draws. `Err(Cancelled)` if the hooks said stop.
 pub fn run_sweep(study: &Study, hooks: &Hooks) -> Result<SweepReport, Cancelled> {
     let grid = study.poses.grid();
-    let problem = SearchProblem {
-        platform: &study.platform,
-        poses: grid,
-        bounds: &study.bounds,
-        rod: study.rod,
-        config: &study.search,
-        materials: &study.materials,
-        strength: study.strength,
-        tolerances: study.tolerances,
-        adjustment: study.adjustment,
-    };
+    let problem = study.search_problem();
     let result = sweep(&problem, &study.catalog, hooks)?;
     let dynamics = study.dynamic_setup();
     let setup = RankingSetup {
@@ -408,6 +400,17 @@ pub fn run_sweep(study: &Study, hooks: &Hooks) -> Result<SweepReport, Cancelled>
         .ok(),
         _ => None,
     };
+    let sheet = checked.first().and_then(|c| {
+        let d = &c.design;
+        let part = study.catalog.find(Some(&d.vendor), &d.part_number)?;
+        Some(build_sheet(
+            &study.sheet_inputs(),
+            part,
+            &d.mechanism,
+            d.assessment.worst_residual_nm,
+            d.robustness.as_ref(),
+        ))
+    });
     Ok(SweepReport {
         result,
         checked,
@@ -415,6 +418,7 @@ pub fn run_sweep(study: &Study, hooks: &Hooks) -> Result<SweepReport, Cancelled>
         fixed,
         best,
         rank1_run,
+        sheet,
     })
 }
 
@@ -620,9 +624,8 @@ pub fn run_tune(study: &Study, request: &TuneRequest) -> Result<TuneReport, Erro
         None => None,
         Some(data) => {
             check_measured(study, data)?;
-            let fit = fit_as_built(&study.platform, &m, data).map_err(|e| {
-                InputError::new(&data.path, "coupling_torque_nm", e.to_string())
-            })?;
+            let fit = fit_as_built(&study.platform, &m, data)
+                .map_err(|e| InputError::new(&data.path, "coupling_torque_nm", e.to_string()))?;
             let built = as_built(&m, &fit);
             Some((fit, tuner.tune(&built, &zero)))
         }

@@ -66,7 +66,9 @@ pub enum FitError {
     )]
     TooClose(f64),
     /// The statics fail at a pose.
-    #[error("no static equilibrium at θm = {0:.1}° during the fit: the torques do not fit this arm")]
+    #[error(
+        "no static equilibrium at θm = {0:.1}° during the fit: the torques do not fit this arm"
+    )]
     NoEquilibrium(f64),
     /// The estimate makes no physical sense.
     #[error(
@@ -304,7 +306,10 @@ pub fn fit_springs(
 /// The springs as tested, as a deviation from the catalog: the mean rate and the mean initial
 /// tension at the listed free length (parallel springs on one rope act as one of the summed
 /// rate and summed tension).
-pub fn tested_deviation(fits: &[SpringFit], rating: &SpringRating) -> crate::search::tuning::Deviation {
+pub fn tested_deviation(
+    fits: &[SpringFit],
+    rating: &SpringRating,
+) -> crate::search::tuning::Deviation {
     let n = fits.len().max(1) as f64;
     let k = fits.iter().map(|f| f.rate).sum::<f64>() / n;
     let fi = fits.iter().map(|f| f.initial_tension).sum::<f64>() / n;

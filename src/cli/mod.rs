@@ -16,6 +16,7 @@ mod evaluate;
 mod identify;
 mod simulate;
 mod sweep;
+mod tune;
 
 const EXIT_CODES: &str = "\
 Exit codes:
@@ -68,6 +69,10 @@ enum Command {
     /// measured without the spring, and optionally first frequencies.
     #[command(after_help = EXIT_CODES)]
     Identify(identify::IdentifyArgs),
+    /// Re-tune a compensator: every payload and tolerance corner, or the arm as measured with
+    /// it installed, or the springs as tested; the rope and guide changes, and the build sheet.
+    #[command(after_help = EXIT_CODES)]
+    Tune(tune::TuneArgs),
 }
 
 /// Where a command writes its files.
@@ -149,6 +154,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
         Command::Validate(args) => simulate::validate(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Identify(args) => identify::run(&args),
+        Command::Tune(args) => tune::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -7,7 +7,7 @@ use gravcomp::error::Error;
 use gravcomp::io::design::CatalogNeed;
 use gravcomp::report::ranked::{pruned_summary, render_sweep};
 use gravcomp::run_sweep;
-use gravcomp::search::{Hooks, Objective};
+use gravcomp::search::{Hooks, Objective, RankBy};
 
 use super::{load_study, output_dir, print_stdout, OutputArgs};
 
@@ -40,6 +40,9 @@ pub(super) struct SweepArgs {
     /// Leave out invalid catalog records instead of stopping.
     #[arg(long)]
     skip_invalid: bool,
+    /// Rank by the tuned or the nominal residual (default: the design file's `search.rank_by`).
+    #[arg(long, value_enum)]
+    rank_by: Option<RankBy>,
 }
 
 /// `--top N` or `--top all` (every feasible design: nothing is skipped as dominated).
@@ -63,6 +66,7 @@ pub(super) fn run(args: &SweepArgs) -> Result<i32, Error> {
     overrides.skip_invalid = args.skip_invalid;
     overrides.top = args.top;
     overrides.objective = args.objective;
+    overrides.rank_by = args.rank_by;
     let study = load_study(&args.design, &overrides)?;
     for p in &study.catalog.problems {
         eprintln!(

@@ -680,7 +680,11 @@ fn validate_tolerances(c: &Checker, r: Option<&RawTolerances>) -> Result<Toleran
         }
         Ok(())
     };
-    percent("tolerances.rate_percent", &r.rate_percent, &mut t.rate_percent)?;
+    percent(
+        "tolerances.rate_percent",
+        &r.rate_percent,
+        &mut t.rate_percent,
+    )?;
     percent(
         "tolerances.initial_tension_percent",
         &r.initial_tension_percent,

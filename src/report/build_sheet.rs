@@ -1,6 +1,30 @@
-//! `build_sheet.md`: what to buy, every dimension to set, and how to tune, for one compensator.
+//! `build_sheet.md`: what to buy, every dimension to set, and how to tune, for one compensator;
+//! and the input of its drawing (`assembly.svg`, `assembly.png`).
 
 use crate::assembly::{BuildSheet, ASSEMBLY_POSE_DEG};
+use crate::plots::AssemblyDrawing;
+
+/// The to-scale drawing of a build sheet.
+pub fn drawing(b: &BuildSheet) -> AssemblyDrawing {
+    let m = &b.mechanism;
+    AssemblyDrawing {
+        title: format!(
+            "{}: {} {} ×{}/side, at θm = {ASSEMBLY_POSE_DEG}°",
+            b.design, b.part.vendor, b.part.part_number, m.count.per_side
+        ),
+        link_length_m: b.link_length_m,
+        l1_m: m.l1,
+        guide_height_m: m.l_s,
+        rod_height_m: b.support_height_m,
+        hardware_allowance_m: b.hardware_allowance_m,
+        spring_free_length_m: m.rating.free_length,
+        spring_outer_diameter_m: b.part.outer_diameter,
+        springs_per_side: m.count.per_side,
+        rope_offset_m: m.rope_offset(),
+        assembly_pose_deg: ASSEMBLY_POSE_DEG,
+        range_deg: b.range_deg,
+    }
+}
 
 fn mm(x: f64) -> String {
     format!("{:.0} mm", x * 1e3)
@@ -42,7 +66,17 @@ pub fn markdown(b: &BuildSheet) -> String {
         r.free_length * 1e3,
         part.outer_diameter
             .map_or("-".into(), |d| format!("{:.2} mm", d * 1e3)),
-        "not in the catalog",
+        match &part.price {
+            Some(pr) => {
+                let packages = b.quantity.div_ceil(pr.quantity as usize);
+                format!(
+                    "{pr}: {packages} package(s), USD {:.2} — a {} price, check it before ordering",
+                    packages as f64 * pr.usd_per_package,
+                    pr.date
+                )
+            }
+            None => "not in the catalog".into(),
+        },
     );
     s += &format!(
         "| wire rope, turnbuckle (±{} travel), rope guide{} | | | {} | | | | | |\n\n",
@@ -98,7 +132,11 @@ pub fn markdown(b: &BuildSheet) -> String {
             " {} at {:.0}°{};",
             mm(l.length_m),
             l.theta_m_deg,
-            if l.in_range { "" } else { " (outside the pose range)" }
+            if l.in_range {
+                ""
+            } else {
+                " (outside the pose range)"
+            }
         );
     }
     s.pop();

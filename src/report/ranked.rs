@@ -7,15 +7,15 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::evaluate::{add_candidate, residual_plot};
+use super::tuning::RetuneRow;
 use super::{csv_number, to_json};
 use crate::error::Error;
-use super::tuning::RetuneRow;
-use crate::search::tuning::{Adjustment, Tolerances};
 use crate::platform::LinkMasses;
 use crate::plots::{GoodmanPlot, GoodmanPoint};
 use crate::plots::{Rendered, ResidualPlot, TradeoffPlot, TradeoffPoint};
 use crate::ranking::{CheckedDesign, DynamicSummary, MoveCheck, MoveViolation};
 use crate::search::tolerance::Tolerance;
+use crate::search::tuning::{Adjustment, Tolerances};
 use crate::search::{
     IdealDesign, Objective, PayloadResidual, PruneCounts, RankBy, StrengthFailures,
 };
@@ -936,6 +936,13 @@ pub fn render_sweep(study: &Study, report: &SweepReport) -> Result<SweepOutputs,
             ));
         }
     }
+    if let (true, Some(sheet)) = (study.output.plots, &report.sheet) {
+        plots.push((
+            crate::plots::names::ASSEMBLY,
+            "Assembly drawing of the #1 design",
+            crate::plots::assembly(&super::build_sheet::drawing(sheet))?,
+        ));
+    }
     let refs: Vec<(&str, String)> = plots
         .iter()
         .map(|(stem, title, _)| (*title, format!("{stem}.png")))
@@ -950,6 +957,12 @@ pub fn render_sweep(study: &Study, report: &SweepReport) -> Result<SweepOutputs,
     for (stem, _, r) in plots {
         files.push((format!("{stem}.png"), r.png));
         files.push((format!("{stem}.svg"), r.svg.into_bytes()));
+    }
+    if let Some(sheet) = &report.sheet {
+        files.push((
+            "build_sheet.md".to_string(),
+            super::build_sheet::markdown(sheet).into_bytes(),
+        ));
     }
     files.push((
         "report.md".to_string(),

@@ -142,7 +142,8 @@ impl TuneOutput {
                     predicted_worst_residual_nm: worst,
                     within_range: b.within_range,
                     within_ratings: b.within_ratings,
-                    assumes: "l1 and l_s as designed; the listed initial tension (for the limits only)",
+                    assumes:
+                        "l1 and l_s as designed; the listed initial tension (for the limits only)",
                 }
             }),
             spring_test: r.spring_test.as_ref().map(|(fits, b)| {

@@ -14,9 +14,9 @@ use super::assess::{assess, check_springs};
 use super::context::{linspace, SearchContext};
 use super::nelder_mead::{minimise, simplex, Run};
 use super::objective::{Geometry, Objective, WeightedPayload};
-use crate::platform::{Platform, PoseGrid};
 use super::refine::{polish, window_at, Polish, INFEASIBLE, PENALTY};
 use super::RankedDesign;
+use crate::platform::{Platform, PoseGrid};
 
 /// Why a candidate left the search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -231,7 +231,10 @@ pub fn minimise_1d(objective: Objective, rows: &[(f64, f64)], lo: f64, hi: f64) 
 /// The objective of the rows at e.
 pub fn value_1d(objective: Objective, rows: &[(f64, f64)], e: f64) -> f64 {
     match objective {
-        Objective::Max => rows.iter().map(|r| (r.0 + r.1 * e).abs()).fold(0.0, f64::max),
+        Objective::Max => rows
+            .iter()
+            .map(|r| (r.0 + r.1 * e).abs())
+            .fold(0.0, f64::max),
         Objective::Rms => {
             let ss: f64 = rows.iter().map(|r| (r.0 + r.1 * e).powi(2)).sum();
             (ss / rows.len().max(1) as f64).sqrt()

@@ -226,6 +226,29 @@ impl SearchProblem<'_> {
         )
     }
 
+    /// One tuner per payload outside the objective (weight 0), for that payload alone.
+    pub fn other_payload_tuners(&self, step_deg: f64) -> Vec<Tuner<'_>> {
+        self.platform
+            .payloads
+            .iter()
+            .filter(|p| p.weight == 0.0)
+            .map(|p| {
+                Tuner::new(
+                    self.platform,
+                    self.rod,
+                    self.poses,
+                    self.config.objective,
+                    vec![objective::WeightedPayload {
+                        mass: p.mass,
+                        weight: 1.0,
+                    }],
+                    self.adjustment,
+                    step_deg,
+                )
+            })
+            .collect()
+    }
+
     /// The yield's target: `config.target_residual_nm`, or 1 % of the tuned payload's largest
     /// uncompensated |Γcoup| over the poses (flexible statics; rigid if they fail).
     pub fn target_residual_nm(&self) -> f64 {
@@ -234,7 +257,12 @@ impl SearchProblem<'_> {
         }
         let p = self.platform;
         let tuned = p.tuned_payload();
-        let arm = crate::model::Arm::new(&p.link, p.gravity, tuned.mass, crate::model::Spring::none(0.0));
+        let arm = crate::model::Arm::new(
+            &p.link,
+            p.gravity,
+            tuned.mass,
+            crate::model::Spring::none(0.0),
+        );
         let mut worst: f64 = 0.0;
         let flexible = arm.for_each_static(&self.poses, |s| worst = worst.max(s.gamma_coup.abs()));
         if flexible.is_err() {
@@ -627,10 +655,12 @@ pub fn sweep(
         let coarse = problem.tuner(config.coarse_step_deg);
         let fine = problem.tuner(config.tuning_step_deg);
         let corners = problem.tolerances.corners();
+        let others = problem.other_payload_tuners(config.coarse_step_deg);
         let how = tuned::TunedSearch {
             tuner: &coarse,
             fine: &fine,
             corners: &corners,
+            others: &others,
         };
         let find = |d: &RankedDesign| {
             catalog

@@ -7,10 +7,10 @@ use serde::{Deserialize, Serialize};
 
 use super::assess::assess;
 use super::objective::Objective;
+use super::tuning::Tolerances;
 use crate::mechanism::Mechanism;
 use crate::model::NoConvergence;
 use crate::platform::{Platform, PoseGrid};
-use super::tuning::Tolerances;
 
 /// The tolerance check of one design.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -1,8 +1,9 @@
 //! The search for the tuned objective: a candidate's geometry moved from its nominal optimum to
 //! where the worst corner of the tolerance box, tuned, is best (its optimum leaves room for the
 //! corners, so it is generally not the nominal one), then its corners tuned on the flexible
-//! statics. The cost is max(worst tuned corner, exact build at the nominal setting) on the
-//! convex stage, plus a penalty per corner without a tuning and for how far it misses.
+//! statics. The cost is max(worst tuned corner, exact build at the nominal setting, every other
+//! payload re-tuned alone) on the convex stage, plus a penalty per realisation without a tuning
+//! and for how far it misses: a design the builder can re-tune for each payload is preferred.
 
 use argmin::core::{CostFunction, Error as ArgminError};
 
@@ -25,6 +26,7 @@ struct TunedCost<'c, 'a> {
     ctx: &'c SearchContext<'a>,
     tuner: &'c Tuner<'a>,
     corners: &'c [Deviation],
+    others: &'c [Tuner<'a>],
     base: &'c Mechanism,
 }
 
@@ -75,7 +77,18 @@ impl CostFunction for TunedCost<'_, '_> {
         // then the nominal design is a design in its own right and the build sheet's settings
         // are where tuning starts.
         let nominal = self.tuner.proxy_nominal(&m);
-        Ok(worst.max(nominal) + UNTUNABLE * untunable as f64 + PENALTY * short + penalty)
+        // Every other payload of the design file re-tuned on its own, as built.
+        let (mut others, mut o_untunable, mut o_short) = (0.0f64, 0, 0.0);
+        for t in self.others {
+            let (w, n, sh) = t.proxy_worst(&m, &[Deviation::default()]);
+            others = others.max(w);
+            o_untunable += n;
+            o_short += sh;
+        }
+        Ok(worst.max(nominal).max(others)
+            + UNTUNABLE * (untunable + o_untunable) as f64
+            + PENALTY * (short + o_short)
+            + penalty)
     }
 }
 
@@ -88,6 +101,8 @@ pub struct TunedSearch<'c, 'a> {
     pub fine: &'c Tuner<'a>,
     /// The corners of the tolerance box.
     pub corners: &'c [Deviation],
+    /// One tuner per payload outside the objective (weight 0), each for that payload alone.
+    pub others: &'c [Tuner<'a>],
 }
 
 /// Move `design`'s geometry to the optimum of the tuned objective (convex stage, Nelder–Mead
@@ -104,6 +119,7 @@ pub fn retune(
         ctx,
         tuner: how.tuner,
         corners: how.corners,
+        others: how.others,
         base: &design.mechanism,
     };
     let p0 = cost.encode(&design.mechanism);

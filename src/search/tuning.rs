@@ -91,7 +91,13 @@ impl Tolerances {
 
     /// One realisation drawn uniformly from the tolerance box.
     pub fn sample(&self, rng: &mut impl Rng) -> Deviation {
-        let mut u = |t: f64| if t > 0.0 { rng.random_range(-t..=t) } else { 0.0 };
+        let mut u = |t: f64| {
+            if t > 0.0 {
+                rng.random_range(-t..=t)
+            } else {
+                0.0
+            }
+        };
         Deviation {
             rate: u(self.rate_percent / 100.0),
             initial_tension: u(self.initial_tension_percent / 100.0),
@@ -217,11 +223,7 @@ pub struct Setting {
 /// e' = c' + F_i'/k_i'.
 pub fn built(m: &Mechanism, d: &Deviation, rope_m: f64, guide_m: f64) -> Mechanism {
     let rating = d.rating(&m.rating);
-    let c = m.rope_offset()
-        - m.rating.free_length * d.free_length
-        - d.l_s
-        - guide_m
-        - rope_m;
+    let c = m.rope_offset() - m.rating.free_length * d.free_length - d.l_s - guide_m - rope_m;
     Mechanism {
         rating,
         l1: m.l1 + d.l1,
@@ -234,6 +236,21 @@ pub fn built(m: &Mechanism, d: &Deviation, rope_m: f64, guide_m: f64) -> Mechani
 /// Room kept inside the rigid window when tuning (m): the link's deflection moves the rope's
 /// extremes by about 1e-8 m on the shipped arms; the flexible check decides.
 const ROOM_M: f64 = 1e-6;
+
+/// The settings next to one: rope and guide steps (fixed order: ties keep the first).
+const NEIGHBOURS: [(i64, i64); 8] = [
+    (-1, 0),
+    (1, 0),
+    (0, -1),
+    (0, 1),
+    (-1, -1),
+    (-1, 1),
+    (1, -1),
+    (1, 1),
+];
+
+/// Descent steps of the flexible polish of a tuning.
+const MAX_POLISH_STEPS: usize = 20;
 
 /// Guide steps between two points of the coarse guide scan.
 const GUIDE_STRIDE: i64 = 5;
@@ -503,9 +520,8 @@ impl<'a> Tuner<'a> {
                 }
             }
             let Some((v, i)) = best else { continue };
-            let better = out[j].is_none_or(|p| {
-                v < p.value || (v == p.value && g.abs() < p.setting.guide.abs())
-            });
+            let better = out[j]
+                .is_none_or(|p| v < p.value || (v == p.value && g.abs() < p.setting.guide.abs()));
             if better {
                 out[j] = Some(ProxyTuning {
                     setting: Setting { rope: i, guide: g },
@@ -529,8 +545,8 @@ impl<'a> Tuner<'a> {
         ev.score(b.spring()).ok().map(|sc| sc.value)
     }
 
-    /// Tune `m` for realisation `d`: the convex stage's pick, polished by single rope steps on
-    /// the flexible statics, then every spring limit checked with every payload.
+    /// Tune `m` for realisation `d`: the convex stage's pick, polished by single rope and guide
+    /// steps on the flexible statics, then every spring limit checked with every payload.
     pub fn tune(&self, m: &Mechanism, d: &Deviation) -> TunedBuild {
         let pick = self.proxy(m, std::slice::from_ref(d), true)[0];
         self.tune_from(m, d, pick)
@@ -556,25 +572,36 @@ impl<'a> Tuner<'a> {
         let Some(mut v) = self.flexible(m, d, s) else {
             return none;
         };
-        for dir in [-1i64, 1] {
-            loop {
+        // Steepest descent over the eight neighbouring settings, on the flexible statics.
+        let ng = self.adjustment.guide_steps();
+        let admissible = |t: Setting| {
+            if t.rope.abs() > nr || t.guide.abs() > ng {
+                return false;
+            }
+            let (r, g) = self.adjustment.lengths(t);
+            let b = built(m, d, r, g);
+            let w = self.window(&b);
+            (w.lo..=w.hi).contains(&b.pre_extension)
+        };
+        for _ in 0..MAX_POLISH_STEPS {
+            let mut best: Option<(Setting, f64)> = None;
+            for (dr, dg) in NEIGHBOURS {
                 let t = Setting {
-                    rope: s.rope + dir,
-                    ..s
+                    rope: s.rope + dr,
+                    guide: s.guide + dg,
                 };
-                if t.rope.abs() > nr {
-                    break;
+                if !admissible(t) {
+                    continue;
                 }
-                let (r, g) = self.adjustment.lengths(t);
-                let b = built(m, d, r, g);
-                let w = self.window(&b);
-                if !(w.lo..=w.hi).contains(&b.pre_extension) {
-                    break;
+                if let Some(vt) = self.flexible(m, d, t) {
+                    if vt < best.map_or(v, |b| b.1) {
+                        best = Some((t, vt));
+                    }
                 }
-                match self.flexible(m, d, t) {
-                    Some(vt) if vt < v => (s, v) = (t, vt),
-                    _ => break,
-                }
+            }
+            match best {
+                Some((t, vt)) => (s, v) = (t, vt),
+                None => break,
             }
         }
         let (r, g) = self.adjustment.lengths(s);
