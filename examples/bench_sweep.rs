@@ -8,7 +8,7 @@ use std::time::Instant;
 use gravcomp::catalog::Catalog;
 use gravcomp::io::catalog;
 use gravcomp::io::design::{load, CatalogNeed, Overrides};
-use gravcomp::search::{self, Hooks, SearchProblem};
+use gravcomp::search::{self, Hooks, RankBy, SearchConfig, SearchProblem};
 
 fn peak_rss_mb() -> f64 {
     let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
@@ -61,14 +61,14 @@ fn main() {
         catalog.parts.len(),
         t.elapsed().as_secs_f64() * 1e3
     );
+    // The nominal ranking: the search itself (the tuned ranking is timed by bench_tune).
+    let config = SearchConfig {
+        rank_by: RankBy::Nominal,
+        ..study.search
+    };
     let problem = SearchProblem {
-        platform: &study.platform,
-        poses: study.poses.grid(),
-        bounds: &study.bounds,
-        rod: study.rod,
-        config: &study.search,
-        materials: &study.materials,
-        strength: study.strength,
+        config: &config,
+        ..study.search_problem()
     };
     let mut times = Vec::new();
     for _ in 0..5 {

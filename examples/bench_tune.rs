@@ -22,15 +22,8 @@ fn main() {
             ..study.search
         };
         let problem = SearchProblem {
-            platform: &study.platform,
-            poses: study.poses.grid(),
-            bounds: &study.bounds,
-            rod: study.rod,
             config: &config,
-            materials: &study.materials,
-            strength: study.strength,
-            tolerances: study.tolerances,
-            adjustment: study.adjustment,
+            ..study.search_problem()
         };
         let t = Instant::now();
         let r = search::sweep(&problem, &study.catalog, &Hooks::none()).expect("sweep");

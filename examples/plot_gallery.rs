@@ -170,14 +170,15 @@ fn synthetic_sweep() -> TradeoffPlot {
     let points = (0..150)
         .map(|i| {
             let n = 1 + i % 3;
-            let x = 5.4 + 4.0 * rand() + 0.3 * n as f64;
-            let y = 19.0 + 6.0 / (x - 4.6) + 2.5 * rand() + 0.6 * n as f64;
+            let x = 0.1 + 0.4 * rand() + 0.05 * n as f64;
+            let y = x * (1.1 + 0.6 * rand());
             TradeoffPoint {
                 label: format!("#{} {} ×{n}/side", i + 1, parts[i % parts.len()]),
                 springs_per_side: n,
-                worst_residual_nm: x,
-                rms_motor_torque_nm: y,
-                passes: rand() > 0.14,
+                nominal_residual_nm: x,
+                tuned_residual_nm: y,
+                robust: rand() > 0.14,
+                rating_used_percent: 60.0 + 40.0 * rand(),
             }
         })
         .collect();

@@ -127,9 +127,10 @@ fn point(label: &str, n: usize, x: f64, y: f64, passes: bool) -> TradeoffPoint {
     TradeoffPoint {
         label: label.into(),
         springs_per_side: n,
-        worst_residual_nm: x,
-        rms_motor_torque_nm: y,
-        passes,
+        nominal_residual_nm: x,
+        tuned_residual_nm: y,
+        robust: passes,
+        rating_used_percent: 50.0 + 10.0 * n as f64,
     }
 }
 
@@ -344,7 +345,7 @@ fn degenerate_tradeoff_data_renders() {
             .collect(),
     ];
     for points in cases {
-        let none_pass = points.iter().all(|p| !p.passes);
+        let none_pass = points.iter().all(|p| !p.robust);
         let r = plots::tradeoff(&TradeoffPlot {
             title: "t".into(),
             points,

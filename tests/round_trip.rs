@@ -8,7 +8,8 @@ use common::*;
 use gravcomp::io::catalog;
 use gravcomp::io::ranked;
 use gravcomp::mechanism::{Mechanism, SpringCount};
-use gravcomp::search::tolerance::{tolerance, BuildTolerances};
+use gravcomp::search::tolerance::tolerance;
+use gravcomp::search::tuning::Tolerances;
 use gravcomp::search::Objective;
 use gravcomp::Study;
 
@@ -109,7 +110,7 @@ fn the_tolerance_check_scores_with_the_runs_objective() {
             &study.platform,
             &grid,
             Objective::Max,
-            &BuildTolerances::default(),
+            &Tolerances::default(),
             &m,
         )
         .unwrap();

@@ -7,33 +7,32 @@ use gravcomp::catalog::Catalog;
 use gravcomp::io::design::{load, CatalogNeed, Overrides};
 use gravcomp::model::{Arm, Spring};
 use gravcomp::search::{
-    self, Hooks, Objective, RankedDesign, SearchConfig, SearchProblem, SweepResult,
+    self, Hooks, Objective, RankedDesign, RankBy, SearchConfig, SearchProblem, SweepResult,
 };
 use gravcomp::Study;
 
-/// The shipped design with its catalog loaded into `study.catalog`.
+/// The shipped design with its catalog loaded into `study.catalog`, ranked by the nominal
+/// residual (these tests are about the search; tests/tuning.rs covers the tuned ranking).
 fn cambera() -> Study {
     let overrides = Overrides {
         catalog_need: CatalogNeed::Always,
         ..Overrides::default()
     };
-    load(&repo_file("designs/cambera2018.toml"), &overrides).unwrap()
+    let mut study = load(&repo_file("designs/cambera2018.toml"), &overrides).unwrap();
+    study.search.rank_by = RankBy::Nominal;
+    study
 }
 
 fn run(study: &Study, catalog: &Catalog, top: usize) -> SweepResult {
     let config = SearchConfig {
         top,
         objective: Objective::Max,
+        rank_by: RankBy::Nominal,
         ..study.search
     };
     let problem = SearchProblem {
-        platform: &study.platform,
-        poses: study.poses.grid(),
-        bounds: &study.bounds,
-        rod: study.rod,
         config: &config,
-        materials: &study.materials,
-        strength: study.strength,
+        ..study.search_problem()
     };
     search::sweep(&problem, catalog, &Hooks::none()).expect("never cancelled")
 }
@@ -471,7 +470,7 @@ fn tolerance_check_reduces_to_the_nominal_design() {
     .unwrap();
     assert!(t.worst_residual_with_assembly_tolerance_nm >= nominal);
     assert!(t.worst_residual_with_rate_tolerance_nm >= nominal);
-    study.tolerances.assembly_m = 0.0;
+    study.tolerances.position_m = 0.0;
     study.tolerances.rate_percent = 0.0;
     let t0 = tolerance(
         &study.platform,
@@ -575,13 +574,8 @@ use gravcomp::search::SearchContext;
 /// The problem of a study with `config`.
 fn problem<'a>(study: &'a Study, config: &'a SearchConfig) -> SearchProblem<'a> {
     SearchProblem {
-        platform: &study.platform,
-        poses: study.poses.grid(),
-        bounds: &study.bounds,
-        rod: study.rod,
         config,
-        materials: &study.materials,
-        strength: study.strength,
+        ..study.search_problem()
     }
 }
 

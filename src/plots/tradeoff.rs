@@ -1,5 +1,7 @@
-//! The sweep's trade-off: worst static residual against RMS motor torque, one marker per spring
-//! count, the Pareto front of the passing candidates as a step line.
+//! The sweep's trade-off between a design as drawn and as built: its nominal residual against
+//! its tuned residual (the worst tolerance corner after tuning), one marker shape per spring
+//! count, the colour the share of the spring's rating the worst corner uses, hollow markers for
+//! designs that are not robust, the top five named. The diagonal marks tuned = nominal.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -10,23 +12,26 @@ use super::font;
 use super::range::padded;
 use super::render::{render, DrawResult, Figure, Rendered};
 use super::style::{
-    self, bold, font as text, marker, palette, LegendEntry, Line, Mark, Shape, INK,
+    self, bold, font as text, marker, LegendEntry, Line, Mark, Shape, INK,
 };
 use crate::error::Error;
 
-/// One candidate of a sweep.
+/// One ranked design.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TradeoffPoint {
-    /// e.g. `#1 McMaster 9654K497 ×2/side`; written next to the Pareto-optimal points.
+    /// e.g. `#1 9654K497 ×2`; written next to the first five points.
     pub label: String,
-    /// Springs per side (the marker).
+    /// Springs per side (the marker's shape).
     pub springs_per_side: usize,
-    /// x (N·m).
-    pub worst_residual_nm: f64,
-    /// y (N·m).
-    pub rms_motor_torque_nm: f64,
-    /// Passed the dynamic check; failures are drawn hollow and kept off the front.
-    pub passes: bool,
+    /// x: the objective as designed (N·m).
+    pub nominal_residual_nm: f64,
+    /// y: the tuned residual (N·m).
+    pub tuned_residual_nm: f64,
+    /// Robust (every corner tunes); the others are drawn hollow.
+    pub robust: bool,
+    /// The larger of the extension and load shares of the rating used at the worst corner (%):
+    /// the colour.
+    pub rating_used_percent: f64,
 }
 
 /// The whole trade-off figure.
@@ -71,8 +76,21 @@ const WIDTH: u32 = 1500;
 const HEIGHT: u32 = 1050;
 const MARGIN: i32 = 24;
 const MARKER_R: f64 = 8.0;
-/// At most this many front designs are named (lowest residual first).
-const MAX_FRONT_LABELS: usize = 8;
+/// The first this many designs (in the ranking's order) are named.
+const MAX_FRONT_LABELS: usize = 5;
+
+/// Colour bins of the rating share: (upper bound %, colour, legend).
+const BINS: [(f64, RGBColor, &str); 3] = [
+    (80.0, RGBColor(0x1b, 0x9e, 0x77), "worst corner uses < 80 % of the rating"),
+    (95.0, RGBColor(0xd9, 0x5f, 0x02), "80–95 %"),
+    (f64::INFINITY, RGBColor(0xc0, 0x1c, 0x28), "≥ 95 %"),
+];
+
+fn bin_color(percent: f64) -> RGBColor {
+    BINS.iter()
+        .find(|b| percent < b.0)
+        .map_or(BINS[2].1, |b| b.1)
+}
 
 struct Layout<'a> {
     plot: &'a TradeoffPlot,
@@ -93,7 +111,7 @@ struct Layout<'a> {
 fn mark_of(i: usize, passes: bool) -> Mark {
     Mark {
         shape: Shape::nth(i),
-        color: palette(i),
+        color: INK,
         filled: passes,
     }
 }
@@ -107,27 +125,32 @@ impl<'a> Layout<'a> {
         let points: Vec<&TradeoffPoint> = plot
             .points
             .iter()
-            .filter(|p| p.worst_residual_nm.is_finite() && p.rms_motor_torque_nm.is_finite())
+            .filter(|p| p.nominal_residual_nm.is_finite() && p.tuned_residual_nm.is_finite())
             .collect();
         let mut counts: Vec<usize> = points.iter().map(|p| p.springs_per_side).collect();
         counts.sort_unstable();
         counts.dedup();
-        // The front of the passing candidates: a failed design is not an option.
-        let passing: Vec<usize> = (0..points.len()).filter(|&i| points[i].passes).collect();
-        let xy: Vec<(f64, f64)> = passing
-            .iter()
-            .map(|&i| (points[i].worst_residual_nm, points[i].rms_motor_torque_nm))
-            .collect();
-        let front: Vec<usize> = pareto_front(&xy).into_iter().map(|k| passing[k]).collect();
+        // The first designs of the ranking are named.
+        let front: Vec<usize> = (0..points.len()).take(MAX_FRONT_LABELS).collect();
 
         let mut legend: Vec<LegendEntry> = counts
             .iter()
             .enumerate()
             .map(|(i, &n)| LegendEntry::mark(springs(n), mark_of(i, true)))
             .collect();
-        if points.iter().any(|p| !p.passes) {
+        for (_, color, text) in BINS {
             legend.push(LegendEntry::mark(
-                "hollow: fails the dynamic check",
+                text,
+                Mark {
+                    shape: Shape::Circle,
+                    color,
+                    filled: true,
+                },
+            ));
+        }
+        if points.iter().any(|p| !p.robust) {
+            legend.push(LegendEntry::mark(
+                "hollow: not robust (a corner cannot be tuned)",
                 Mark {
                     shape: Shape::Circle,
                     color: style::GREY,
@@ -135,25 +158,22 @@ impl<'a> Layout<'a> {
                 },
             ));
         }
-        if !front.is_empty() {
-            legend.push(LegendEntry::line(
-                "Pareto front (passing designs)",
-                Line::solid(INK, 2),
-            ));
-        }
+        legend.push(LegendEntry::line("tuned = nominal", Line::solid(style::GREY, 1)));
         let title_h = style::text_size("Hg", style::TITLE).1 + 2 * MARGIN;
         let header = title_h + style::flow_height(&legend, WIDTH as i32 - 2 * MARGIN) + MARGIN;
+        let both = || {
+            points
+                .iter()
+                .flat_map(|p| [p.nominal_residual_nm, p.tuned_residual_nm])
+                .chain([0.0])
+        };
         Layout {
             plot,
-            x: Axis::linear(
-                padded(points.iter().map(|p| p.worst_residual_nm), 0.08),
-                8,
-                "worst static residual (N·m)",
-            ),
+            x: Axis::linear(padded(both(), 0.06), 8, "residual as designed (N·m)"),
             y: Axis::linear(
-                padded(points.iter().map(|p| p.rms_motor_torque_nm), 0.08),
+                padded(both(), 0.06),
                 8,
-                "RMS motor torque (N·m)",
+                "tuned residual: worst tolerance corner after tuning (N·m)",
             ),
             points,
             counts,
@@ -168,36 +188,27 @@ impl<'a> Layout<'a> {
             .counts
             .binary_search(&p.springs_per_side)
             .unwrap_or_default();
-        mark_of(i, p.passes)
+        Mark {
+            color: bin_color(p.rating_used_percent),
+            ..mark_of(i, p.robust)
+        }
     }
 
+    /// The diagonal tuned = nominal.
     fn draw_front<DB: DrawingBackend>(&self, chart: &mut chart::Chart<'_, DB>) -> DrawResult<DB> {
-        let xy = |i: usize| {
-            let p = self.points[i];
-            (p.worst_residual_nm, p.rms_motor_torque_nm)
-        };
-        let Some(&first) = self.front.first() else {
-            return Ok(());
-        };
-        // The boundary of the dominated region: down from the top edge, then steps, then out to
-        // the right edge.
-        let mut path = vec![(xy(first).0, self.y.range.end)];
-        let mut prev_y = self.y.range.end;
-        for &i in &self.front {
-            let (x, y) = xy(i);
-            path.push((x, prev_y));
-            path.push((x, y));
-            prev_y = y;
-        }
-        path.push((self.x.range.end, prev_y));
-        chart.draw_series(std::iter::once(PathElement::new(path, INK.stroke_width(2))))?;
+        let end = self.x.range.end.min(self.y.range.end);
+        let start = self.x.range.start.max(self.y.range.start);
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(start, start), (end, end)],
+            style::GREY.stroke_width(1),
+        )))?;
         Ok(())
     }
 }
 
 impl Layout<'_> {
-    /// Name the front's designs, lowest residual first, where a label fits inside the plot
-    /// without covering another label or a front marker; the others stay unnamed.
+    /// Name the first designs, in rank order, where a label fits inside the plot without
+    /// covering another label or a named marker; the others stay unnamed.
     fn label_front<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
@@ -211,7 +222,7 @@ impl Layout<'_> {
             .iter()
             .map(|&i| {
                 let p = self.points[i];
-                chart.backend_coord(&(p.worst_residual_nm, p.rms_motor_torque_nm))
+                chart.backend_coord(&(p.nominal_residual_nm, p.tuned_residual_nm))
             })
             .collect();
         let r = MARKER_R as i32 + 2;
@@ -310,10 +321,10 @@ impl Figure for Layout<'_> {
         self.draw_front(&mut chart)?;
         // Failures first, so passing designs are drawn over them.
         let mut order: Vec<&TradeoffPoint> = self.points.clone();
-        order.sort_by_key(|p| p.passes);
+        order.sort_by_key(|p| p.robust);
         chart.draw_series(order.iter().map(|p| {
             marker(
-                (p.worst_residual_nm, p.rms_motor_torque_nm),
+                (p.nominal_residual_nm, p.tuned_residual_nm),
                 self.mark(p),
                 MARKER_R,
             )

@@ -814,27 +814,49 @@ pub fn sweep_residual_plot(study: &Study, report: &SweepReport) -> Option<Residu
     Some(plot)
 }
 
-/// The trade-off between the static residual and the motor's RMS torque in the dynamic check;
-/// `None` without moves.
+/// The trade-off between the residual as designed and the tuned residual of the ranked
+/// designs; `None` when ranked by the nominal residual. Designs whose tuned residual exceeds 10×
+/// the best one's are left out (the title says how many), so that they do not flatten the rest.
 pub fn tradeoff_plot(name: &str, f: &RankedFile) -> Option<TradeoffPlot> {
-    let points: Vec<TradeoffPoint> = f
+    let best = f
+        .designs
+        .iter()
+        .filter_map(|d| d.tuned_residual_nm)
+        .fold(f64::INFINITY, f64::min);
+    let all: Vec<TradeoffPoint> = f
         .designs
         .iter()
         .filter_map(|d| {
             Some(TradeoffPoint {
                 label: format!("#{} {} ×{}", d.rank, d.part_number, d.springs_per_side),
                 springs_per_side: d.springs_per_side,
-                worst_residual_nm: d.worst_residual_nm,
-                rms_motor_torque_nm: d.rms_motor_torque_nm?,
-                passes: d.passes_limits,
+                nominal_residual_nm: d.objective_nm,
+                tuned_residual_nm: d.tuned_residual_nm?,
+                robust: d.robust.unwrap_or(false),
+                rating_used_percent: d
+                    .worst_corner
+                    .as_ref()
+                    .and_then(|c| c.rating_used_percent)
+                    .unwrap_or(f64::NAN),
             })
         })
         .collect();
-    (!points.is_empty()).then(|| TradeoffPlot {
+    let shown: Vec<TradeoffPoint> = all
+        .iter()
+        .filter(|p| p.tuned_residual_nm <= 10.0 * best)
+        .cloned()
+        .collect();
+    let left_out = all.len() - shown.len();
+    (!shown.is_empty()).then(|| TradeoffPlot {
         title: format!(
-            "{name}: static residual against RMS motor torque (worst over payloads and moves)"
+            "{name}: residual as designed against tuned{}",
+            if left_out > 0 {
+                format!(" ({left_out} designs above 10× the best tuned residual not shown)")
+            } else {
+                String::new()
+            }
         ),
-        points,
+        points: shown,
     })
 }
 
@@ -909,7 +931,7 @@ pub fn render_sweep(study: &Study, report: &SweepReport) -> Result<SweepOutputs,
         if let Some(t) = tradeoff_plot(&study.name, &file) {
             plots.push((
                 crate::plots::names::TRADEOFF,
-                "Trade-off: static residual against RMS motor torque",
+                "Trade-off: residual as designed against tuned residual",
                 crate::plots::tradeoff(&t)?,
             ));
         }

@@ -49,6 +49,8 @@ pub struct RetuneRow {
     pub within_range: bool,
     /// Every spring limit holds there, for every payload and pose.
     pub within_ratings: bool,
+    /// The larger of the extension and load shares of the rating used there (%).
+    pub rating_used_percent: Option<f64>,
     /// The corner's deviations (corners only).
     #[serde(default, skip_serializing_if = "Option::is_none", flatten)]
     pub deviation: Option<DeviationRow>,
@@ -65,6 +67,9 @@ impl RetuneRow {
             worst_residual_nm: b.setting.map(|_| b.worst_residual_nm),
             within_range: b.within_range,
             within_ratings: b.within_ratings,
+            rating_used_percent: b
+                .usage
+                .map(|u| u.extension_used_percent.max(u.load_used_percent)),
             deviation: corner.then(|| DeviationRow::new(&b.deviation)),
         }
     }

@@ -1,0 +1,386 @@
+//! Tolerances, tuning at assembly and the tuned ranking (issue 10): invariants of the tuning,
+//! the as-built estimate's round trip, the build sheet's rope length recomputed from the path,
+//! the shipped design's re-tuning, and bad input.
+
+mod common;
+use common::*;
+
+use gravcomp::assembly::build_sheet;
+use gravcomp::catalog::SpringPart;
+use gravcomp::io::catalog;
+use gravcomp::mechanism::{Mechanism, SpringCount, SpringRating};
+use gravcomp::model::Arm;
+use gravcomp::search::objective::{Objective, WeightedPayload};
+use gravcomp::search::tuning::{built, robustness, Adjustment, Deviation, Tolerances, Tuner};
+use gravcomp::search::assess;
+use gravcomp::search::objective::Evaluator;
+use gravcomp::study::Study;
+use gravcomp::tune::{as_built, fit_as_built, TorqueMeasurements};
+
+/// The shipped catalog's 9654K497.
+fn part() -> SpringPart {
+    let c = catalog::load(&repo_file("catalogs/real_extension_springs.toml"), true).unwrap();
+    c.find(Some("McMaster-Carr"), "9654K497").unwrap().clone()
+}
+
+/// 9654K497 ×2 per side ×2 sides near the balance of the paper's arm (2.13 kg): l1 0.40 m,
+/// l_s 0.10 m, e 42 mm (a tuned-ranking design of the shipped sweep, rounded).
+fn design(rating: SpringRating) -> Mechanism {
+    Mechanism {
+        rating,
+        count: SpringCount {
+            per_side: 2,
+            sides: 2,
+        },
+        l1: 0.40,
+        l_s: 0.10,
+        pre_extension: 0.042,
+    }
+}
+
+fn tuner(study: &Study, adjustment: Adjustment) -> Tuner<'_> {
+    Tuner::new(
+        &study.platform,
+        study.rod,
+        study.poses.grid(),
+        Objective::Max,
+        vec![WeightedPayload {
+            mass: 2.13,
+            weight: 1.0,
+        }],
+        adjustment,
+        5.0,
+    )
+}
+
+#[test]
+fn zero_tolerances_without_adjustment_give_the_nominal_residual() {
+    let study = Study::cambera2018();
+    let m = design(part().rating);
+    let t = tuner(&study, Adjustment::none());
+    let r = robustness(&t, &m, &Tolerances::zero());
+    let nominal = assess(&study.platform, &study.poses.grid(), m.spring(), Objective::Max)
+        .unwrap()
+        .objective_nm;
+    assert_eq!(r.corners.len(), 1, "zero tolerances: the nominal build only");
+    assert!(
+        (r.tuned_residual_nm - nominal).abs() <= 1e-12 * nominal,
+        "{} vs {nominal}",
+        r.tuned_residual_nm
+    );
+    // With the rope free and no tolerance, tuning can only help, by at most what a 1 mm step
+    // of e and 1 mm of l_s can change.
+    let t = tuner(&study, study.adjustment);
+    let r = robustness(&t, &m, &Tolerances::zero());
+    assert!(r.tuned_residual_nm <= nominal + 1e-12);
+}
+
+#[test]
+fn a_build_at_its_usable_extension_is_not_robust_for_a_soft_spring_with_rope_only() {
+    let study = Study::cambera2018();
+    let rating = part().rating;
+    let grid = study.poses.grid();
+    let base = design(rating);
+    // Put the longest extension at 99.8 % of the usable one: x_max = d_max + c.
+    let d_max = (base.l1 + base.l_s).max(0.0); // θ = 270° is in the range: |AB| = l1 + l_s
+    let c = 0.998 * rating.usable_extension() - d_max;
+    let tight = Mechanism {
+        pre_extension: c + rating.tension_offset(),
+        ..base
+    };
+    let a = assess(&study.platform, &grid, tight.spring(), Objective::Max).unwrap();
+    let u = tight.usage(a.rope_range_m.0, a.rope_range_m.1, &study.rod);
+    assert!((u.extension_used_percent - 99.8).abs() < 0.01, "{u:?}");
+    let soft = Tolerances {
+        rate_percent: 10.0,
+        ..Tolerances::zero()
+    };
+    let rope_only = Adjustment {
+        guide_range_m: 0.0,
+        ..study.adjustment
+    };
+    let r = robustness(&tuner(&study, rope_only), &tight, &soft);
+    let minus = r
+        .corners
+        .iter()
+        .find(|c| c.deviation.rate < 0.0)
+        .expect("the −10 % corner");
+    assert!(!r.robust, "a −10 % spring at 99.8 % cannot be tuned");
+    assert!(minus.setting.is_none() || !minus.within_ratings);
+    // The same design with room (70 % of the usable extension) tunes at both corners.
+    let roomy = Mechanism {
+        pre_extension: 0.7 * rating.usable_extension() - d_max + rating.tension_offset(),
+        ..base
+    };
+    let r = robustness(&tuner(&study, rope_only), &roomy, &soft);
+    assert!(r.robust, "{:?}", r.corners);
+}
+
+/// Static torques of `arm_spring` at `poses` (deg) for 2.13 kg, from the flexible statics.
+fn torques(study: &Study, m: &Mechanism, poses: &[f64]) -> Vec<f64> {
+    poses
+        .iter()
+        .map(|d| {
+            Arm::new(&study.platform.link, G, 2.13, m.spring())
+                .solve_static(d.to_radians(), None)
+                .unwrap()
+                .gamma_coup
+        })
+        .collect()
+}
+
+#[test]
+fn tune_measured_round_trip_recovers_the_as_built_arm() {
+    let study = Study::cambera2018();
+    let m = design(part().rating);
+    // As built: rate +8 %, initial tension −10 %, the rope 3 mm too long.
+    let dev = Deviation {
+        rate: 0.08,
+        initial_tension: -0.10,
+        ..Deviation::default()
+    };
+    let truth = built(&m, &dev, 0.003, 0.0);
+    let poses = [120.0, 180.0, 240.0];
+    let data = TorqueMeasurements {
+        path: "synthetic.csv".into(),
+        theta_m: poses.iter().map(|d: &f64| d.to_radians()).collect(),
+        payload_kg: vec![2.13; 3],
+        coupling_torque_nm: torques(&study, &truth, &poses),
+    };
+    let fit = fit_as_built(&study.platform, &m, &data).unwrap();
+    let k = truth.stiffness();
+    assert!((fit.stiffness / k - 1.0).abs() < 0.01, "K {} vs {k}", fit.stiffness);
+    assert!(
+        (fit.pre_extension - truth.pre_extension).abs() < 0.5e-3,
+        "e {} vs {}",
+        fit.pre_extension,
+        truth.pre_extension
+    );
+    // The setting chosen for the estimate, applied to the true arm, against the best one for it.
+    let t = tuner(&study, study.adjustment);
+    let chosen = t.tune(&as_built(&m, &fit), &Deviation::default());
+    let (rope, guide) = study.adjustment.lengths(chosen.setting.unwrap());
+    let on_truth = built(&truth, &Deviation::default(), rope, guide);
+    let ev = Evaluator::new(&study.platform, study.poses.grid(), Objective::Max);
+    let achieved = ev.score(on_truth.spring()).unwrap().value;
+    let best = t.tune(&truth, &Deviation::default()).objective_nm;
+    assert!(achieved <= 1.1 * best, "{achieved} vs best {best}");
+
+    // With noise (σ = 0.03 N·m, six poses), the estimates fall within 3 standard errors.
+    let poses = [100.0, 130.0, 160.0, 200.0, 230.0, 260.0];
+    let mut rng = Lcg(7);
+    let noisy: Vec<f64> = torques(&study, &truth, &poses)
+        .iter()
+        .map(|g| g + 0.03 * rng.normal())
+        .collect();
+    let data = TorqueMeasurements {
+        path: "noisy.csv".into(),
+        theta_m: poses.iter().map(|d: &f64| d.to_radians()).collect(),
+        payload_kg: vec![2.13; 6],
+        coupling_torque_nm: noisy,
+    };
+    let fit = fit_as_built(&study.platform, &m, &data).unwrap();
+    assert!(fit.stiffness_std > 0.0 && fit.pre_extension_std > 0.0);
+    assert!((fit.stiffness - k).abs() <= 3.0 * fit.stiffness_std, "{fit:?} vs K {k}");
+    assert!(
+        (fit.pre_extension - truth.pre_extension).abs() <= 3.0 * fit.pre_extension_std,
+        "{fit:?} vs e {}",
+        truth.pre_extension
+    );
+}
+
+/// A small deterministic generator with a Box–Muller normal.
+struct Lcg(u64);
+
+impl Lcg {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn normal(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+#[test]
+fn build_sheet_rope_length_follows_the_rope_path() {
+    let study = Study::cambera2018();
+    let p = part();
+    let m = design(p.rating);
+    let r = robustness(&tuner(&study, study.adjustment), &m, &study.tolerances);
+    let sheet = build_sheet(&study.sheet_inputs(), &p, &m, 0.1, Some(&r));
+    // Independently: hold the link at 180°, put B where the deflected link puts it, hang the
+    // spring from the support, and walk the rope from its hook down to the guide and on to B.
+    let arm = Arm::new(&study.platform.link, G, 2.13, m.spring());
+    let theta_a = arm.solve_static(std::f64::consts::PI, None).unwrap().theta_a;
+    let b = (m.l1 * theta_a.cos(), m.l1 * theta_a.sin());
+    let ab = (b.0 - 0.0).hypot(b.1 - m.l_s);
+    let spring_length = p.rating.free_length + ab + m.rope_offset();
+    let hook = sheet.support_height_m - study.rod.hardware_allowance - spring_length;
+    let rope = (hook - m.l_s) + ab;
+    assert!(
+        (sheet.rope_length_m - rope).abs() < 1e-9,
+        "{} vs {rope}",
+        sheet.rope_length_m
+    );
+    assert!(hook > m.l_s, "the hook hangs above the guide");
+    assert!((sheet.spring_length_at_assembly_m() - spring_length).abs() < 1e-9);
+    let md = gravcomp::report::build_sheet::markdown(&sheet);
+    let line = format!("Rope length: {:.0} mm", rope * 1e3);
+    assert!(md.contains(&line), "{md}");
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = bin().args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn shipped_design_retunes_every_payload_and_rank_1_within_0_15_nm() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let design = repo_file("designs/cambera2018.toml");
+    let d = design.to_str().unwrap();
+    let o = out.to_str().unwrap();
+    let (code, _, err) = run(&["sweep", d, "--out", o, "--no-plots", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let ranked: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("ranked.json")).unwrap()).unwrap();
+    assert_eq!(ranked["rank_by"], "tuned");
+    let first = &ranked["designs"][0];
+    for k in ["tuned_residual_nm", "yield_percent"] {
+        assert!(first[k].is_f64(), "{k}");
+    }
+    assert_eq!(first["robust"], true);
+    assert!(first["worst_corner"]["rope_change_mm"].is_f64());
+    assert!(first["tuned_residual_nm"].as_f64().unwrap() <= 0.15);
+    // Robust designs first, each group by tuned residual.
+    let designs = ranked["designs"].as_array().unwrap();
+    for w in designs.windows(2) {
+        let key = |d: &serde_json::Value| {
+            (
+                !d["robust"].as_bool().unwrap(),
+                d["tuned_residual_nm"].as_f64().unwrap(),
+            )
+        };
+        let (a, b) = (key(&w[0]), key(&w[1]));
+        assert!(a.0 < b.0 || (a.0 == b.0 && a.1 <= b.1) || !w[0]["passes_limits"].as_bool().unwrap() || !w[1]["passes_limits"].as_bool().unwrap());
+    }
+    let sheet = std::fs::read_to_string(out.join("build_sheet.md")).unwrap();
+    assert!(sheet.contains("Rope length: "), "{sheet}");
+    let (code, json, err) = run(&[
+        "tune", d, "--rank", "1", "--ranked",
+        out.join("ranked.json").to_str().unwrap(),
+        "--out", o, "--no-plots", "--format", "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let t: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let retune = t["payload_retune"].as_array().unwrap();
+    assert_eq!(retune.len(), 3);
+    for p in retune {
+        assert!(p["within_ratings"].as_bool().unwrap(), "{p}");
+        assert!(p["worst_residual_nm"].as_f64().unwrap() <= 0.15, "{p}");
+    }
+    assert_eq!(t["tolerance_corners"].as_array().unwrap().len(), 32);
+    // The tune report agrees with the sweep's tuned residual (same tuning, same corners).
+    let a = t["tuned_residual_nm"].as_f64().unwrap();
+    let b = first["tuned_residual_nm"].as_f64().unwrap();
+    assert!((a - b).abs() <= 1e-6 * b, "{a} vs {b}");
+}
+
+/// Write `text` to a file in `dir`.
+fn file(dir: &std::path::Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn bad_tolerances_adjustments_and_measurements_are_refused_by_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(repo_file("designs/cambera2018.toml")).unwrap();
+    let base = base.replace(
+        "catalog = \"../catalogs/real_extension_springs.toml\"",
+        &format!(
+            "catalog = \"{}\"",
+            repo_file("catalogs/real_extension_springs.toml").display()
+        ),
+    );
+    let cases = [
+        ("rate_percent = 10.0", "rate_percent = -1.0", "tolerances.rate_percent"),
+        (
+            "initial_tension_percent = 15.0",
+            "initial_tension_percent = 100.0",
+            "tolerances.initial_tension_percent",
+        ),
+        ("rope_range_m = 0.05", "rope_range_m = -0.05", "adjustment.rope_range_m"),
+        ("guide_step_m = 0.001", "guide_step_m = 0.05", "adjustment.guide_step_m"),
+    ];
+    for (from, to, key) in cases {
+        let d = file(dir.path(), "bad.toml", &base.replace(from, to));
+        let (code, _, err) = run(&["evaluate", &d, "--no-plots"]);
+        assert_eq!(code, 2, "{to}: {err}");
+        assert!(err.contains(key), "{to}: {err}");
+    }
+    // A compensator that is a catalog part, to tune.
+    let with_part = base.replace(
+        "stiffness_total_n_per_m = 597.8",
+        "part_number = \"9654K497\"\nvendor = \"McMaster-Carr\"\nsprings_per_side = 2",
+    );
+    let with_part = with_part
+        .replace("l1_m = 0.250", "l1_m = 0.40")
+        .replace("l_s_m = 0.297", "l_s_m = 0.10")
+        .replace("pre_extension_m = 0.0", "pre_extension_m = 0.042");
+    let d = file(dir.path(), "part.toml", &with_part);
+    let out = dir.path().join("o");
+    let o = out.to_str().unwrap();
+    let (code, _, err) = run(&["tune", &d, "--out", o, "--no-plots"]);
+    assert_eq!(code, 0, "{err}");
+    let measured = [
+        ("theta_m_deg,payload_kg\n120,2.13\n180,2.13\n", "coupling_torque_nm"),
+        (
+            "theta_m_deg,payload_kg,coupling_torque_nm\n60,2.13,1.0\n180,2.13,0.5\n",
+            "theta_m_deg",
+        ),
+        (
+            "theta_m_deg,payload_kg,coupling_torque_nm\n120,3.00,1.0\n180,3.00,0.5\n",
+            "payload_kg",
+        ),
+        (
+            "theta_m_deg,payload_kg,coupling_torque_nm\n180,2.13,0.5\n",
+            "coupling_torque_nm",
+        ),
+        (
+            "theta_m_deg,payload_kg,coupling_torque_nm\n175,2.13,0.5\n185,2.13,0.4\n",
+            "coupling_torque_nm",
+        ),
+    ];
+    for (text, key) in measured {
+        let m = file(dir.path(), "m.csv", text);
+        let (code, _, err) = run(&["tune", &d, "--measured", &m, "--out", o, "--no-plots"]);
+        assert_eq!(code, 2, "{text}: {err}");
+        assert!(err.contains(key), "{text}: {err}");
+    }
+    // A ranked.json of another design is refused, by tune and by simulate.
+    let other = dir.path().join("other.json");
+    std::fs::write(
+        &other,
+        r#"{"design":"another","catalog":"c.toml","objective":"max","pose_range_deg":[90,270],"pose_step_deg":1,"candidates":0,"feasible":0,"designs":[],"pruned":{"slack":0,"over_extension":0,"over_load":0,"rod_height":0,"no_convergence":0}}"#,
+    )
+    .unwrap();
+    for cmd in ["tune", "simulate"] {
+        let (code, _, err) = run(&[
+            cmd, &d, "--rank", "1", "--ranked", other.to_str().unwrap(), "--out", o, "--no-plots",
+        ]);
+        assert_eq!(code, 2, "{cmd}: {err}");
+        assert!(err.contains("another"), "{cmd}: {err}");
+    }
+}
