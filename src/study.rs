@@ -358,6 +358,9 @@ pub struct SweepReport {
     pub rank1_run: Option<MoveRun>,
     /// The #1 design's build sheet.
     pub sheet: Option<BuildSheet>,
+    /// The #1 design's tuned envelope for the tuned payload: (θm deg, lowest, highest Γcoup over
+    /// the tuned tolerance corners, N·m).
+    pub rank1_band: Option<Vec<(f64, f64, f64)>>,
 }
 
 /// The search over the study's catalog, the dynamic and tolerance checks of its best designs
@@ -411,6 +414,10 @@ pub fn run_sweep(study: &Study, hooks: &Hooks) -> Result<SweepReport, Cancelled>
             d.robustness.as_ref(),
         ))
     });
+    let rank1_band = checked
+        .first()
+        .and_then(|c| c.design.robustness.as_ref())
+        .and_then(|r| tuned_envelope(study, r));
     Ok(SweepReport {
         result,
         checked,
@@ -419,7 +426,35 @@ pub fn run_sweep(study: &Study, hooks: &Hooks) -> Result<SweepReport, Cancelled>
         best,
         rank1_run,
         sheet,
+        rank1_band,
     })
+}
+
+/// The envelope of Γcoup over the tuned corners of `r` for the tuned payload, per pose;
+/// `None` if no corner tunes or the statics fail.
+fn tuned_envelope(study: &Study, r: &Robustness) -> Option<Vec<(f64, f64, f64)>> {
+    let grid = study.poses.grid();
+    let p = &study.platform;
+    let mass = p.tuned_payload().mass;
+    let mut band: Vec<(f64, f64, f64)> = grid
+        .iter()
+        .map(|t| (t.to_degrees(), f64::INFINITY, f64::NEG_INFINITY))
+        .collect();
+    let mut any = false;
+    for m in r.corners.iter().filter_map(|c| c.mechanism) {
+        let arm = Arm::new(&p.link, p.gravity, mass, m.spring());
+        let mut i = 0;
+        arm.for_each_static(&grid, |s| {
+            if let Some(b) = band.get_mut(i) {
+                b.1 = b.1.min(s.gamma_coup);
+                b.2 = b.2.max(s.gamma_coup);
+            }
+            i += 1;
+        })
+        .ok()?;
+        any = true;
+    }
+    any.then_some(band)
 }
 
 /// What `simulate` is asked for.

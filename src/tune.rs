@@ -284,7 +284,7 @@ pub fn fit_springs(
                 ));
             }
             let k = sxy / sxx;
-            if !(k > 0.0) {
+            if k.is_nan() || k <= 0.0 {
                 return Err(format!(
                     "spring `{}`: the force does not grow with length (rate {k:.1} N/m): check the \
                      length_m and force_n columns",

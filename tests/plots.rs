@@ -182,10 +182,11 @@ fn tradeoff_plot_is_valid() {
     assert_valid(
         &r,
         &[
-            "worst static residual (N·m)",
-            "RMS motor torque (N·m)",
+            "residual as designed (N·m)",
+            "tuned residual: worst tolerance corner after tuning (N·m)",
             "2 springs/side",
-            "hollow: fails the dynamic check",
+            "hollow: not robust (a corner cannot be tuned)",
+            "worst corner uses under 80 % of the rating",
             "#1 A ×1/side",
         ],
     );
@@ -243,6 +244,7 @@ fn degenerate_residual_data_renders() {
         vec![ResidualPanel {
             title: "no series".into(),
             series: vec![],
+            band: None,
         }],
         vec![ResidualPanel {
             title: "empty, single, constant, NaN, infinite, huge".into(),
@@ -267,10 +269,16 @@ fn degenerate_residual_data_renders() {
                     vec![(90.0, 1e300), (91.0, -1e300)],
                 ),
             ],
+            band: Some(plots::Band {
+                label: "a band with a NaN".into(),
+                rank: 1,
+                points: vec![(90.0, -1.0, 1.0), (180.0, f64::NAN, 2.0), (270.0, 0.0, 0.5)],
+            }),
         }],
         vec![ResidualPanel {
             title: "only uncompensated, one angle".into(),
             series: vec![series(SeriesKind::Uncompensated, vec![(180.0, -45.0); 3])],
+            band: None,
         }],
         // Many candidates: colours cycle, the legend wraps.
         vec![ResidualPanel {
@@ -278,6 +286,13 @@ fn degenerate_residual_data_renders() {
             series: (1..=25)
                 .map(|r| series(SeriesKind::Candidate(r), sine(181, r as f64 * 0.1)))
                 .collect(),
+            band: Some(plots::Band {
+                label: "#1 tuned envelope".into(),
+                rank: 1,
+                points: (0..181)
+                    .map(|i| (90.0 + i as f64, -0.2 - 0.001 * i as f64, 0.3))
+                    .collect(),
+            }),
         }],
     ];
     for panels in cases {
@@ -345,15 +360,19 @@ fn degenerate_tradeoff_data_renders() {
             .collect(),
     ];
     for points in cases {
-        let none_pass = points.iter().all(|p| !p.robust);
+        let points_robust = points.iter().all(|p| p.robust);
         let r = plots::tradeoff(&TradeoffPlot {
             title: "t".into(),
             points,
         })
         .unwrap();
-        assert_valid(&r, &["RMS motor torque (N·m)"]);
-        // No passing design, no front: its legend entry goes too.
-        assert_eq!(r.svg.contains("Pareto front"), !none_pass);
+        assert_valid(
+            &r,
+            &["tuned residual: worst tolerance corner after tuning (N·m)"],
+        );
+        // Every design robust: the legend has no entry for hollow markers.
+        let all_robust = points_robust;
+        assert_eq!(r.svg.contains("hollow: not robust"), !all_robust);
     }
 }
 

@@ -7,7 +7,7 @@ use gravcomp::catalog::Catalog;
 use gravcomp::io::design::{load, CatalogNeed, Overrides};
 use gravcomp::model::{Arm, Spring};
 use gravcomp::search::{
-    self, Hooks, Objective, RankedDesign, RankBy, SearchConfig, SearchProblem, SweepResult,
+    self, Hooks, Objective, RankBy, RankedDesign, SearchConfig, SearchProblem, SweepResult,
 };
 use gravcomp::Study;
 

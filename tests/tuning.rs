@@ -10,10 +10,10 @@ use gravcomp::catalog::SpringPart;
 use gravcomp::io::catalog;
 use gravcomp::mechanism::{Mechanism, SpringCount, SpringRating};
 use gravcomp::model::Arm;
-use gravcomp::search::objective::{Objective, WeightedPayload};
-use gravcomp::search::tuning::{built, robustness, Adjustment, Deviation, Tolerances, Tuner};
 use gravcomp::search::assess;
 use gravcomp::search::objective::Evaluator;
+use gravcomp::search::objective::{Objective, WeightedPayload};
+use gravcomp::search::tuning::{built, robustness, Adjustment, Deviation, Tolerances, Tuner};
 use gravcomp::study::Study;
 use gravcomp::tune::{as_built, fit_as_built, TorqueMeasurements};
 
@@ -59,10 +59,19 @@ fn zero_tolerances_without_adjustment_give_the_nominal_residual() {
     let m = design(part().rating);
     let t = tuner(&study, Adjustment::none());
     let r = robustness(&t, &m, &Tolerances::zero());
-    let nominal = assess(&study.platform, &study.poses.grid(), m.spring(), Objective::Max)
-        .unwrap()
-        .objective_nm;
-    assert_eq!(r.corners.len(), 1, "zero tolerances: the nominal build only");
+    let nominal = assess(
+        &study.platform,
+        &study.poses.grid(),
+        m.spring(),
+        Objective::Max,
+    )
+    .unwrap()
+    .objective_nm;
+    assert_eq!(
+        r.corners.len(),
+        1,
+        "zero tolerances: the nominal build only"
+    );
     assert!(
         (r.tuned_residual_nm - nominal).abs() <= 1e-12 * nominal,
         "{} vs {nominal}",
@@ -78,16 +87,21 @@ fn zero_tolerances_without_adjustment_give_the_nominal_residual() {
 #[test]
 fn a_build_at_its_usable_extension_is_not_robust_for_a_soft_spring_with_rope_only() {
     let study = Study::cambera2018();
-    let rating = part().rating;
     let grid = study.poses.grid();
-    let base = design(rating);
-    // Put the longest extension at 99.8 % of the usable one: x_max = d_max + c.
-    let d_max = (base.l1 + base.l_s).max(0.0); // θ = 270° is in the range: |AB| = l1 + l_s
-    let c = 0.998 * rating.usable_extension() - d_max;
-    let tight = Mechanism {
-        pre_extension: c + rating.tension_offset(),
-        ..base
+    let base = design(part().rating);
+    // The part with its listed maximum extension set so that the balanced design's longest
+    // extension is 99.8 % of it (load limit out of the way).
+    let x_max = |m: &Mechanism| {
+        let a = assess(&study.platform, &grid, m.spring(), Objective::Max).unwrap();
+        m.extension(a.rope_range_m.1)
     };
+    let with_room = |share: f64| {
+        let mut r = base.rating;
+        r.max_load = 1e4;
+        r.max_extension = x_max(&base) / share;
+        Mechanism { rating: r, ..base }
+    };
+    let tight = with_room(0.998);
     let a = assess(&study.platform, &grid, tight.spring(), Objective::Max).unwrap();
     let u = tight.usage(a.rope_range_m.0, a.rope_range_m.1, &study.rod);
     assert!((u.extension_used_percent - 99.8).abs() < 0.01, "{u:?}");
@@ -106,14 +120,17 @@ fn a_build_at_its_usable_extension_is_not_robust_for_a_soft_spring_with_rope_onl
         .find(|c| c.deviation.rate < 0.0)
         .expect("the −10 % corner");
     assert!(!r.robust, "a −10 % spring at 99.8 % cannot be tuned");
-    assert!(minus.setting.is_none() || !minus.within_ratings);
-    // The same design with room (70 % of the usable extension) tunes at both corners.
-    let roomy = Mechanism {
-        pre_extension: 0.7 * rating.usable_extension() - d_max + rating.tension_offset(),
-        ..base
-    };
+    assert!(
+        minus.setting.is_none() || !minus.within_ratings,
+        "{minus:?}"
+    );
+    // The softer spring needs more pre-extension: the rope is shortened (negative change).
+    // The same design with room (70 % of the extension used) tunes at both corners.
+    let roomy = with_room(0.7);
     let r = robustness(&tuner(&study, rope_only), &roomy, &soft);
     assert!(r.robust, "{:?}", r.corners);
+    let minus = r.corners.iter().find(|c| c.deviation.rate < 0.0).unwrap();
+    assert!(minus.setting.unwrap().rope < 0, "{minus:?}");
 }
 
 /// Static torques of `arm_spring` at `poses` (deg) for 2.13 kg, from the flexible statics.
@@ -149,7 +166,11 @@ fn tune_measured_round_trip_recovers_the_as_built_arm() {
     };
     let fit = fit_as_built(&study.platform, &m, &data).unwrap();
     let k = truth.stiffness();
-    assert!((fit.stiffness / k - 1.0).abs() < 0.01, "K {} vs {k}", fit.stiffness);
+    assert!(
+        (fit.stiffness / k - 1.0).abs() < 0.01,
+        "K {} vs {k}",
+        fit.stiffness
+    );
     assert!(
         (fit.pre_extension - truth.pre_extension).abs() < 0.5e-3,
         "e {} vs {}",
@@ -181,7 +202,10 @@ fn tune_measured_round_trip_recovers_the_as_built_arm() {
     };
     let fit = fit_as_built(&study.platform, &m, &data).unwrap();
     assert!(fit.stiffness_std > 0.0 && fit.pre_extension_std > 0.0);
-    assert!((fit.stiffness - k).abs() <= 3.0 * fit.stiffness_std, "{fit:?} vs K {k}");
+    assert!(
+        (fit.stiffness - k).abs() <= 3.0 * fit.stiffness_std,
+        "{fit:?} vs K {k}"
+    );
     assert!(
         (fit.pre_extension - truth.pre_extension).abs() <= 3.0 * fit.pre_extension_std,
         "{fit:?} vs e {}",
@@ -216,7 +240,10 @@ fn build_sheet_rope_length_follows_the_rope_path() {
     // Independently: hold the link at 180°, put B where the deflected link puts it, hang the
     // spring from the support, and walk the rope from its hook down to the guide and on to B.
     let arm = Arm::new(&study.platform.link, G, 2.13, m.spring());
-    let theta_a = arm.solve_static(std::f64::consts::PI, None).unwrap().theta_a;
+    let theta_a = arm
+        .solve_static(std::f64::consts::PI, None)
+        .unwrap()
+        .theta_a;
     let b = (m.l1 * theta_a.cos(), m.l1 * theta_a.sin());
     let ab = (b.0 - 0.0).hypot(b.1 - m.l_s);
     let spring_length = p.rating.free_length + ab + m.rope_offset();
@@ -262,24 +289,37 @@ fn shipped_design_retunes_every_payload_and_rank_1_within_0_15_nm() {
     assert_eq!(first["robust"], true);
     assert!(first["worst_corner"]["rope_change_mm"].is_f64());
     assert!(first["tuned_residual_nm"].as_f64().unwrap() <= 0.15);
-    // Robust designs first, each group by tuned residual.
+    // Designs passing every check (robust included) first; those by tuned residual.
     let designs = ranked["designs"].as_array().unwrap();
+    let passes: Vec<bool> = designs
+        .iter()
+        .map(|d| d["passes_limits"].as_bool().unwrap())
+        .collect();
+    assert!(passes.windows(2).all(|w| w[0] || !w[1]), "{passes:?}");
     for w in designs.windows(2) {
-        let key = |d: &serde_json::Value| {
-            (
-                !d["robust"].as_bool().unwrap(),
-                d["tuned_residual_nm"].as_f64().unwrap(),
-            )
-        };
-        let (a, b) = (key(&w[0]), key(&w[1]));
-        assert!(a.0 < b.0 || (a.0 == b.0 && a.1 <= b.1) || !w[0]["passes_limits"].as_bool().unwrap() || !w[1]["passes_limits"].as_bool().unwrap());
+        if w[0]["passes_limits"] == true && w[1]["passes_limits"] == true {
+            assert_eq!(w[0]["robust"], true);
+            let (a, b) = (
+                w[0]["tuned_residual_nm"].as_f64().unwrap(),
+                w[1]["tuned_residual_nm"].as_f64().unwrap(),
+            );
+            assert!(a <= b, "{a} before {b}");
+        }
     }
     let sheet = std::fs::read_to_string(out.join("build_sheet.md")).unwrap();
     assert!(sheet.contains("Rope length: "), "{sheet}");
     let (code, json, err) = run(&[
-        "tune", d, "--rank", "1", "--ranked",
+        "tune",
+        d,
+        "--rank",
+        "1",
+        "--ranked",
         out.join("ranked.json").to_str().unwrap(),
-        "--out", o, "--no-plots", "--format", "json",
+        "--out",
+        o,
+        "--no-plots",
+        "--format",
+        "json",
     ]);
     assert_eq!(code, 0, "{err}");
     let t: serde_json::Value = serde_json::from_str(&json).unwrap();
@@ -291,9 +331,10 @@ fn shipped_design_retunes_every_payload_and_rank_1_within_0_15_nm() {
     }
     assert_eq!(t["tolerance_corners"].as_array().unwrap().len(), 32);
     // The tune report agrees with the sweep's tuned residual (same tuning, same corners).
+    // (ranked.json rounds the geometry to 9 digits: about 1e-9 m, 1e-6 of the residual.)
     let a = t["tuned_residual_nm"].as_f64().unwrap();
     let b = first["tuned_residual_nm"].as_f64().unwrap();
-    assert!((a - b).abs() <= 1e-6 * b, "{a} vs {b}");
+    assert!((a - b).abs() <= 1e-5 * b, "{a} vs {b}");
 }
 
 /// Write `text` to a file in `dir`.
@@ -315,14 +356,26 @@ fn bad_tolerances_adjustments_and_measurements_are_refused_by_key() {
         ),
     );
     let cases = [
-        ("rate_percent = 10.0", "rate_percent = -1.0", "tolerances.rate_percent"),
+        (
+            "rate_percent = 10.0",
+            "rate_percent = -1.0",
+            "tolerances.rate_percent",
+        ),
         (
             "initial_tension_percent = 15.0",
             "initial_tension_percent = 100.0",
             "tolerances.initial_tension_percent",
         ),
-        ("rope_range_m = 0.05", "rope_range_m = -0.05", "adjustment.rope_range_m"),
-        ("guide_step_m = 0.001", "guide_step_m = 0.05", "adjustment.guide_step_m"),
+        (
+            "rope_range_m = 0.05",
+            "rope_range_m = -0.05",
+            "adjustment.rope_range_m",
+        ),
+        (
+            "guide_step_m = 0.001",
+            "guide_step_m = 0.05",
+            "adjustment.guide_step_m",
+        ),
     ];
     for (from, to, key) in cases {
         let d = file(dir.path(), "bad.toml", &base.replace(from, to));
@@ -345,7 +398,10 @@ fn bad_tolerances_adjustments_and_measurements_are_refused_by_key() {
     let (code, _, err) = run(&["tune", &d, "--out", o, "--no-plots"]);
     assert_eq!(code, 0, "{err}");
     let measured = [
-        ("theta_m_deg,payload_kg\n120,2.13\n180,2.13\n", "coupling_torque_nm"),
+        (
+            "theta_m_deg,payload_kg\n120,2.13\n180,2.13\n",
+            "coupling_torque_nm",
+        ),
         (
             "theta_m_deg,payload_kg,coupling_torque_nm\n60,2.13,1.0\n180,2.13,0.5\n",
             "theta_m_deg",
@@ -378,7 +434,15 @@ fn bad_tolerances_adjustments_and_measurements_are_refused_by_key() {
     .unwrap();
     for cmd in ["tune", "simulate"] {
         let (code, _, err) = run(&[
-            cmd, &d, "--rank", "1", "--ranked", other.to_str().unwrap(), "--out", o, "--no-plots",
+            cmd,
+            &d,
+            "--rank",
+            "1",
+            "--ranked",
+            other.to_str().unwrap(),
+            "--out",
+            o,
+            "--no-plots",
         ]);
         assert_eq!(code, 2, "{cmd}: {err}");
         assert!(err.contains("another"), "{cmd}: {err}");

@@ -31,7 +31,7 @@ mod tradeoff;
 pub use assembly::{assembly, AssemblyDrawing};
 pub use goodman::{goodman, GoodmanPlot, GoodmanPoint};
 pub use render::Rendered;
-pub use residual::{residual_torque, ResidualPanel, ResidualPlot, Series, SeriesKind};
+pub use residual::{residual_torque, Band, ResidualPanel, ResidualPlot, Series, SeriesKind};
 pub use simulation::{simulation, SimulationSeries};
 pub use tradeoff::{pareto_front, tradeoff, TradeoffPlot, TradeoffPoint};
 

@@ -37,6 +37,17 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
+/// A shaded band between two curves on the same poses: (θm deg, lower N·m, upper N·m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    /// Legend text, e.g. `#1 tuned, envelope over the tolerance corners`.
+    pub label: String,
+    /// The rank whose colour it takes.
+    pub rank: usize,
+    /// (θm deg, lower, upper).
+    pub points: Vec<(f64, f64, f64)>,
+}
+
 /// The curves of one payload.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ResidualPanel {
@@ -44,6 +55,8 @@ pub struct ResidualPanel {
     pub title: String,
     /// Its curves.
     pub series: Vec<Series>,
+    /// A band drawn under the curves (the tuned envelope of rank 1), if any.
+    pub band: Option<Band>,
 }
 
 /// The whole figure: one row of two panels per payload.
@@ -86,6 +99,12 @@ fn line_style(kind: SeriesKind) -> Line {
     }
 }
 
+/// `c` at opacity `a` over white.
+fn lighter(c: RGBColor, a: f64) -> RGBColor {
+    let mix = |v: u8| (255.0 - (255.0 - f64::from(v)) * a).round() as u8;
+    RGBColor(mix(c.0), mix(c.1), mix(c.2))
+}
+
 impl<'a> Layout<'a> {
     fn new(plot: &'a ResidualPlot) -> Layout<'a> {
         let all = || plot.panels.iter().flat_map(|p| &p.series);
@@ -108,6 +127,11 @@ impl<'a> Layout<'a> {
                     .iter()
                     .filter(|s| s.kind != SeriesKind::Uncompensated)
                     .flat_map(|s| s.points.iter().map(|q| q.1))
+                    .chain(
+                        p.band
+                            .iter()
+                            .flat_map(|b| b.points.iter().flat_map(|q| [q.1, q.2])),
+                    )
                     .chain([0.0]);
                 let (lo, hi) = bounds(ys).unwrap_or((-1.0, 1.0));
                 Axis::linear(widen(lo, hi, 0.08), 8, "Γcoup (N·m)")
@@ -118,10 +142,16 @@ impl<'a> Layout<'a> {
         let mut seen: Vec<(SeriesKind, &str)> = all().map(|s| (s.kind, s.label.as_str())).collect();
         seen.sort();
         seen.dedup();
-        let legend: Vec<LegendEntry> = seen
+        let mut legend: Vec<LegendEntry> = seen
             .into_iter()
             .map(|(kind, label)| LegendEntry::line(label, line_style(kind)))
             .collect();
+        if let Some(b) = plot.panels.iter().find_map(|p| p.band.as_ref()) {
+            let mut line = line_style(SeriesKind::Candidate(b.rank));
+            line.width = 12;
+            line.color = lighter(line.color, 0.22);
+            legend.push(LegendEntry::line(b.label.clone(), line));
+        }
         let title_h = style::text_size("Hg", style::TITLE).1 + 2 * MARGIN;
         let legend_h = style::flow_height(&legend, WIDTH as i32 - 2 * MARGIN);
         let note_h = style::text_size("Hg", style::NOTE).1 + 12;
@@ -166,6 +196,17 @@ impl<'a> Layout<'a> {
             style::GREY.stroke_width(1),
         )))?;
 
+        if let Some(b) = &panel.band {
+            let color = line_style(SeriesKind::Candidate(b.rank)).color;
+            let mut poly: Vec<(f64, f64)> = b.points.iter().map(|q| (q.0, q.2)).collect();
+            poly.extend(b.points.iter().rev().map(|q| (q.0, q.1)));
+            if poly.iter().all(|q| q.0.is_finite() && q.1.is_finite()) && poly.len() >= 4 {
+                chart.draw_series(std::iter::once(Polygon::new(
+                    poly,
+                    lighter(color, 0.22).filled(),
+                )))?;
+            }
+        }
         // Uncompensated first, then the fixed design, then candidates from the last rank to #1,
         // so the best design is drawn on top.
         let mut order: Vec<&Series> = panel

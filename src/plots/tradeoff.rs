@@ -11,9 +11,7 @@ use super::chart::{self, Axis, Frame};
 use super::font;
 use super::range::padded;
 use super::render::{render, DrawResult, Figure, Rendered};
-use super::style::{
-    self, bold, font as text, marker, LegendEntry, Line, Mark, Shape, INK,
-};
+use super::style::{self, bold, font as text, marker, LegendEntry, Line, Mark, Shape, INK};
 use crate::error::Error;
 
 /// One ranked design.
@@ -81,9 +79,13 @@ const MAX_FRONT_LABELS: usize = 5;
 
 /// Colour bins of the rating share: (upper bound %, colour, legend).
 const BINS: [(f64, RGBColor, &str); 3] = [
-    (80.0, RGBColor(0x1b, 0x9e, 0x77), "worst corner uses < 80 % of the rating"),
+    (
+        80.0,
+        RGBColor(0x1b, 0x9e, 0x77),
+        "worst corner uses under 80 % of the rating",
+    ),
     (95.0, RGBColor(0xd9, 0x5f, 0x02), "80–95 %"),
-    (f64::INFINITY, RGBColor(0xc0, 0x1c, 0x28), "≥ 95 %"),
+    (f64::INFINITY, RGBColor(0xc0, 0x1c, 0x28), "95 % or more"),
 ];
 
 fn bin_color(percent: f64) -> RGBColor {
@@ -158,7 +160,10 @@ impl<'a> Layout<'a> {
                 },
             ));
         }
-        legend.push(LegendEntry::line("tuned = nominal", Line::solid(style::GREY, 1)));
+        legend.push(LegendEntry::line(
+            "tuned = nominal",
+            Line::solid(style::GREY, 1),
+        ));
         let title_h = style::text_size("Hg", style::TITLE).1 + 2 * MARGIN;
         let header = title_h + style::flow_height(&legend, WIDTH as i32 - 2 * MARGIN) + MARGIN;
         let both = || {

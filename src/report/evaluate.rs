@@ -35,6 +35,7 @@ pub fn residual_plot(e: &Evaluation) -> ResidualPlot {
                         points: curve(|q| q.compensated_nm),
                     },
                 ],
+                band: None,
             }
         })
         .collect();

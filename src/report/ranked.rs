@@ -811,6 +811,31 @@ pub fn sweep_residual_plot(study: &Study, report: &SweepReport) -> Option<Residu
         );
         add_candidate(&mut plot, &label, i + 1, eval);
     }
+    if let (Some(band), Some(r)) = (
+        &report.rank1_band,
+        report
+            .checked
+            .first()
+            .and_then(|c| c.design.robustness.as_ref()),
+    ) {
+        let tuned = study.platform.tuned_payload().mass;
+        if let Some(panel) = study
+            .platform
+            .payloads
+            .iter()
+            .position(|p| p.mass == tuned)
+            .and_then(|i| plot.panels.get_mut(i))
+        {
+            panel.band = Some(crate::plots::Band {
+                label: format!(
+                    "#1 as built and tuned: envelope over the {} tolerance corners",
+                    r.corners.len()
+                ),
+                rank: 1,
+                points: band.clone(),
+            });
+        }
+    }
     Some(plot)
 }
 

@@ -311,6 +311,10 @@ pub struct ProxyTuning {
     pub value: f64,
     /// The rope change the continuous optimum asks for, the range ignored (m).
     pub rope_wanted_m: f64,
+    /// How far (m) the best rope setting with the limits ignored lies outside the limits, when
+    /// by more than half a step: the limits, not the residual, decide the tuning there. 0 when
+    /// they do not bind.
+    pub limits_bind_m: f64,
 }
 
 /// One realisation, tuned and checked on the flexible statics.
@@ -327,7 +331,8 @@ pub struct TunedBuild {
     /// The setting is inside the adjustment range with room: the continuous optimum did not ask
     /// for more rope than the range gives, and the guide is not at an end of its slot.
     pub within_range: bool,
-    /// Every spring limit holds at that setting, every payload, every pose.
+    /// Every spring limit holds at that setting, every payload, every pose, and the limits do
+    /// not decide it: the best setting with the limits ignored keeps them too (to half a step).
     pub within_ratings: bool,
     /// How hard the springs work there.
     pub usage: Option<Usage>,
@@ -441,6 +446,25 @@ impl<'a> Tuner<'a> {
                     }
                 }
             }
+            // Do the limits bind? The rope's optimum at the chosen guide setting with the
+            // limits ignored (the range kept), against the window.
+            let step = self.adjustment.rope_step_m;
+            let reach = self.adjustment.rope_steps() as f64 * step;
+            for &j in &group {
+                let Some(p) = out[j].as_mut() else { continue };
+                let guide_m = p.setting.guide as f64 * self.adjustment.guide_step_m;
+                let b = built(m, &devs[j], 0.0, guide_m);
+                let w = self.window(&b);
+                fill_rows(&terms[t].1, b.l1, b.l_s, b.stiffness(), &mut rows);
+                let e0 = b.pre_extension;
+                let free = argmin_1d(self.objective, &rows, e0 - reach, e0 + reach);
+                let outside = (w.lo - free).max(free - w.hi).max(0.0);
+                p.limits_bind_m = if outside > 0.5 * step.max(1e-6) {
+                    outside
+                } else {
+                    0.0
+                };
+            }
         }
         (out, short)
     }
@@ -527,6 +551,7 @@ impl<'a> Tuner<'a> {
                     setting: Setting { rope: i, guide: g },
                     value: v,
                     rope_wanted_m: e0 - e_c,
+                    limits_bind_m: 0.0,
                 });
             }
         }
@@ -626,7 +651,7 @@ impl<'a> Tuner<'a> {
             objective_nm: v,
             worst_residual_nm: worst,
             within_range: rope_ok && guide_ok,
-            within_ratings: check.violations.is_empty(),
+            within_ratings: check.violations.is_empty() && p.limits_bind_m == 0.0,
             usage: Some(check.usage),
             mechanism: Some(b),
         }
@@ -647,6 +672,7 @@ impl<'a> Tuner<'a> {
         p.iter()
             .zip(short)
             .fold((0.0f64, 0usize, 0.0), |(w, n, s), (p, sh)| match p {
+                Some(p) if p.limits_bind_m > 0.0 => (w.max(p.value), n + 1, s + p.limits_bind_m),
                 Some(p) => (w.max(p.value), n, s),
                 None => (w, n + 1, s + if sh.is_finite() { sh } else { 1.0 }),
             })
@@ -660,7 +686,8 @@ pub struct Robustness {
     pub corners: Vec<TunedBuild>,
     /// The worst tuned objective over the corners that can be tuned (N·m).
     pub tuned_residual_nm: f64,
-    /// A setting within the adjustment range that keeps every limit exists at every corner.
+    /// At every corner the best setting in the adjustment range keeps every limit (the limits
+    /// do not decide the tuning).
     pub robust: bool,
     /// Index into `corners` of the worst corner (the first one without a tuning if any).
     pub worst_corner: usize,
