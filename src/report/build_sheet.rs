@@ -70,7 +70,7 @@ pub fn markdown(b: &BuildSheet) -> String {
             Some(pr) => {
                 let packages = b.quantity.div_ceil(pr.quantity as usize);
                 format!(
-                    "{pr}: {packages} package(s), USD {:.2} — a {} price, check it before ordering",
+                    "{pr} × {packages} = USD {:.2} (dated {}: check it before ordering)",
                     packages as f64 * pr.usd_per_package,
                     pr.date
                 )

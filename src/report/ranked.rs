@@ -736,8 +736,8 @@ pub fn ranked_table(f: &RankedFile) -> String {
         s += &format!(
             "tuned: worst objective over the corners of ±{}% rate, ±{}% initial tension, ±{}% free \
              length, ±{} mm l1 and l_s, each after the best rope (±{} mm in {} mm steps) and guide \
-             (±{} mm in {} mm steps) setting; rob: a tuning within range and ratings at every \
-             corner; yield: share of {} random builds whose tuned objective (first-order statics, \
+             (±{} mm in {} mm steps) setting; rob: at every corner that best setting keeps every \
+             limit; yield: share of {} random builds whose tuned objective (first-order statics, \
              10° poses) is ≤ {:.3} N·m\n",
             t.rate_percent,
             t.initial_tension_percent,

@@ -1,9 +1,10 @@
 //! The search for the tuned objective: a candidate's geometry moved from its nominal optimum to
 //! where the worst corner of the tolerance box, tuned, is best (its optimum leaves room for the
 //! corners, so it is generally not the nominal one), then its corners tuned on the flexible
-//! statics. The cost is max(worst tuned corner, exact build at the nominal setting, every other
-//! payload re-tuned alone) on the convex stage, plus a penalty per realisation without a tuning
-//! and for how far it misses: a design the builder can re-tune for each payload is preferred.
+//! statics. The cost, on the convex stage, is max(m, min(o, 2m)) with m = max(worst tuned
+//! corner, exact build at the nominal setting) and o the worst other payload re-tuned alone,
+//! plus a penalty per realisation without a tuning and for how far it misses: a design the
+//! builder can re-tune for each payload is preferred where that costs the tuned payload little.
 
 use argmin::core::{CostFunction, Error as ArgminError};
 
@@ -85,7 +86,11 @@ impl CostFunction for TunedCost<'_, '_> {
             o_untunable += n;
             o_short += sh;
         }
-        Ok(worst.max(nominal).max(others)
+        // The other payloads count up to twice the tuned one's residual: where they can be
+        // balanced about as well, the search prefers a geometry that does; where they cannot
+        // (a fixed guide and far-apart payloads), they do not pull it from the tuned optimum.
+        let main = worst.max(nominal);
+        Ok(main.max(others.min(2.0 * main))
             + UNTUNABLE * (untunable + o_untunable) as f64
             + PENALTY * (short + o_short)
             + penalty)
