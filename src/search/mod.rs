@@ -144,7 +144,7 @@ pub struct SearchConfig {
     /// With the tuned ranking, the best `tuned_pool × top` nominal designs (at least
     /// `top + 20`) are searched again for the tuned objective. Default 2.
     pub tuned_pool: usize,
-    /// Nelder–Mead iterations of that search. Default 40.
+    /// Nelder–Mead iterations of that search. Default 30.
     pub tuned_iterations: u64,
     /// Pose step of the convex stage that picks a tuning (deg). Default 5.
     pub tuning_step_deg: f64,
@@ -181,7 +181,7 @@ impl Default for SearchConfig {
             yield_builds: 1000,
             yield_seed: 1,
             tuned_pool: 2,
-            tuned_iterations: 40,
+            tuned_iterations: 30,
             tuning_step_deg: 5.0,
         }
     }

@@ -252,6 +252,9 @@ const NEIGHBOURS: [(i64, i64); 8] = [
 /// Descent steps of the flexible polish of a tuning.
 const MAX_POLISH_STEPS: usize = 20;
 
+/// l1 differences below this share the convex stage's deflection terms (m).
+const TERMS_QUANTUM_M: f64 = 1e-4;
+
 /// Guide steps between two points of the coarse guide scan.
 const GUIDE_STRIDE: i64 = 5;
 
@@ -380,16 +383,19 @@ impl<'a> Tuner<'a> {
         devs: &[Deviation],
         exhaustive: bool,
     ) -> Vec<Option<ProxyTuning>> {
-        self.proxy_with_shortfall(m, devs, exhaustive).0
+        self.proxy_with_shortfall(m, devs, exhaustive, None).0
     }
 
     /// [`Tuner::proxy`], and for each realisation without a setting how far (m) the closest
     /// setting misses the limits or the range: the search's continuous penalty.
+    /// With `stop_below`, the guide scan of a group stops once every realisation in it has a
+    /// setting at or below that objective (the yield only asks whether one exists).
     pub fn proxy_with_shortfall(
         &self,
         m: &Mechanism,
         devs: &[Deviation],
         exhaustive: bool,
+        stop_below: Option<f64>,
     ) -> (Vec<Option<ProxyTuning>>, Vec<f64>) {
         let mut out: Vec<Option<ProxyTuning>> = vec![None; devs.len()];
         let mut short = vec![f64::INFINITY; devs.len()];
@@ -408,12 +414,16 @@ impl<'a> Tuner<'a> {
             for &j in &group {
                 done[j] = true;
             }
+            // The terms carry the link's deflection, which l1 moves smoothly: builds whose l1
+            // differ by less than TERMS_QUANTUM_M share them (the geometry itself uses the exact
+            // l1 in `fill_rows`).
             let l1 = m.l1 + devs[first].l1;
-            let t = match terms.iter().position(|(x, _)| *x == l1) {
+            let key_l1 = (l1 / TERMS_QUANTUM_M).round();
+            let t = match terms.iter().position(|(x, _)| *x == key_l1) {
                 Some(i) => i,
                 None => {
                     let tm = terms_on(self.platform, &self.payloads, &self.proxy_poses, l1);
-                    terms.push((l1, tm));
+                    terms.push((key_l1, tm));
                     terms.len() - 1
                 }
             };
@@ -426,18 +436,31 @@ impl<'a> Tuner<'a> {
                 seen[idx] = true;
                 self.at_guide(m, devs, &group, &terms[t].1, g, &mut rows, out, &mut short);
             };
+            let met = |out: &Vec<Option<ProxyTuning>>| {
+                stop_below
+                    .is_some_and(|t| group.iter().all(|&j| out[j].is_some_and(|p| p.value <= t)))
+            };
             if exhaustive || ng <= GUIDE_STRIDE {
                 for g in -ng..=ng {
                     visit(g, &mut out);
                 }
             } else {
-                let mut g = -ng;
-                while g < ng {
+                // Outward from the nominal setting, so a build that meets `stop_below` near it
+                // stops early; ties go to the smaller guide change whatever the order.
+                let mut coarse: Vec<i64> = (0..=ng / GUIDE_STRIDE)
+                    .flat_map(|k| [k * GUIDE_STRIDE, -k * GUIDE_STRIDE])
+                    .collect();
+                coarse.extend([ng, -ng]);
+                for g in coarse {
                     visit(g, &mut out);
-                    g += GUIDE_STRIDE;
+                    if met(&out) {
+                        break;
+                    }
                 }
-                visit(ng, &mut out);
                 for &j in &group {
+                    if met(&out) {
+                        break;
+                    }
                     if let Some(p) = out[j] {
                         let c = p.setting.guide;
                         for g in c - GUIDE_STRIDE + 1..c + GUIDE_STRIDE {
@@ -558,13 +581,13 @@ impl<'a> Tuner<'a> {
     }
 
     /// The flexible objective of `m` built with `d` and set to `s`; `None` if the statics fail.
-    fn flexible(&self, m: &Mechanism, d: &Deviation, s: Setting) -> Option<f64> {
+    fn flexible(&self, m: &Mechanism, d: &Deviation, s: Setting, grid: PoseGrid) -> Option<f64> {
         let (r, g) = self.adjustment.lengths(s);
         let b = built(m, d, r, g);
         let ev = Evaluator {
             platform: self.platform,
             payloads: self.payloads.clone(),
-            grid: self.poses,
+            grid,
             objective: self.objective,
         };
         ev.score(b.spring()).ok().map(|sc| sc.value)
@@ -594,7 +617,10 @@ impl<'a> Tuner<'a> {
         };
         let nr = self.adjustment.rope_steps();
         let mut s = p.setting;
-        let Some(mut v) = self.flexible(m, d, s) else {
+        // The descent runs on the convex stage's poses (a subset of the scoring ones); the
+        // setting it ends on is scored on every pose.
+        let coarse = self.proxy_poses;
+        let Some(mut v) = self.flexible(m, d, s, coarse) else {
             return none;
         };
         // Steepest descent over the eight neighbouring settings, on the flexible statics.
@@ -618,7 +644,7 @@ impl<'a> Tuner<'a> {
                 if !admissible(t) {
                     continue;
                 }
-                if let Some(vt) = self.flexible(m, d, t) {
+                if let Some(vt) = self.flexible(m, d, t, coarse) {
                     if vt < best.map_or(v, |b| b.1) {
                         best = Some((t, vt));
                     }
@@ -629,6 +655,9 @@ impl<'a> Tuner<'a> {
                 None => break,
             }
         }
+        let Some(v) = self.flexible(m, d, s, self.poses) else {
+            return none;
+        };
         let (r, g) = self.adjustment.lengths(s);
         let b = built(m, d, r, g);
         let Ok(a) = assess(self.platform, &self.poses, b.spring(), self.objective) else {
@@ -668,7 +697,7 @@ impl<'a> Tuner<'a> {
     /// The convex stage's tuned objective of `m` over `devs`: the worst tuned value, how many
     /// realisations have no admissible setting, and by how much they miss in all (m).
     pub fn proxy_worst(&self, m: &Mechanism, devs: &[Deviation]) -> (f64, usize, f64) {
-        let (p, short) = self.proxy_with_shortfall(m, devs, false);
+        let (p, short) = self.proxy_with_shortfall(m, devs, false, None);
         p.iter()
             .zip(short)
             .fold((0.0f64, 0usize, 0.0), |(w, n, s), (p, sh)| match p {
@@ -751,7 +780,8 @@ pub fn yield_percent(
         .map(|_| tolerances.sample(&mut rng))
         .collect();
     let good = tuner
-        .proxy(m, &devs, false)
+        .proxy_with_shortfall(m, &devs, false, Some(settings.target_nm))
+        .0
         .iter()
         .filter(|p| p.is_some_and(|p| p.value <= settings.target_nm))
         .count();
