@@ -448,3 +448,94 @@ fn bad_tolerances_adjustments_and_measurements_are_refused_by_key() {
         assert!(err.contains("another"), "{cmd}: {err}");
     }
 }
+
+#[test]
+fn spring_tests_give_each_springs_rate_and_tension_and_bad_tests_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(repo_file("designs/cambera2018.toml")).unwrap();
+    let base = base
+        .replace(
+            "catalog = \"../catalogs/real_extension_springs.toml\"",
+            &format!(
+                "catalog = \"{}\"",
+                repo_file("catalogs/real_extension_springs.toml").display()
+            ),
+        )
+        .replace(
+            "stiffness_total_n_per_m = 597.8",
+            "part_number = \"9654K497\"\nvendor = \"McMaster-Carr\"\nsprings_per_side = 2",
+        )
+        .replace("l1_m = 0.250", "l1_m = 0.40")
+        .replace("l_s_m = 0.297", "l_s_m = 0.10")
+        .replace("pre_extension_m = 0.0", "pre_extension_m = 0.042");
+    let d = file(dir.path(), "part.toml", &base);
+    let o = dir.path().join("o");
+    let o = o.to_str().unwrap();
+    // Four springs 6 % stiffer with 10 % more initial tension than listed, tested at two lengths.
+    let r = part().rating;
+    let (k, fi) = (1.06 * r.rate, 1.10 * r.initial_tension);
+    let mut csv = String::from("spring,length_m,force_n\n");
+    for s in ["a", "b", "c", "d"] {
+        for l in [r.free_length + 0.2, r.free_length + 0.5] {
+            csv += &format!("{s},{l},{}\n", fi + k * (l - r.free_length));
+        }
+    }
+    let t = file(dir.path(), "t.csv", &csv);
+    let (code, json, err) = run(&[
+        "tune",
+        &d,
+        "--spring-test",
+        &t,
+        "--out",
+        o,
+        "--no-plots",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let springs = v["spring_test"]["springs"].as_array().unwrap();
+    assert_eq!(springs.len(), 4);
+    for s in springs {
+        assert!(
+            (s["rate_n_per_m"].as_f64().unwrap() / k - 1.0).abs() < 1e-6,
+            "{s}"
+        );
+        assert!(
+            (s["initial_tension_n"].as_f64().unwrap() / fi - 1.0).abs() < 1e-6,
+            "{s}"
+        );
+    }
+    // The tuning for them is the tuning of that realisation, done directly.
+    let study = Study::cambera2018();
+    let m = design(r);
+    let direct = tuner(&study, study.adjustment).tune(
+        &m,
+        &Deviation {
+            rate: 0.06,
+            initial_tension: 0.10,
+            ..Deviation::default()
+        },
+    );
+    let (rope, _) = study.adjustment.lengths(direct.setting.unwrap());
+    let got = v["spring_test"]["rope_change_mm"].as_f64().unwrap();
+    assert!(
+        (got - rope * 1e3).abs() < 0.5,
+        "{got} mm vs {} mm",
+        rope * 1e3
+    );
+    for (text, key) in [
+        ("spring,length_m\na,0.5\n", "force_n"),
+        (
+            "spring,length_m,force_n\na,0.5,30\nb,0.5,30\nc,0.5,30\nd,0.5,30\n",
+            "force_n",
+        ),
+        ("spring,length_m,force_n\na,0.5,30\na,0.6,40\n", "spring"),
+        ("spring,length_m,force_n\na,500,30\n", "length_m"),
+    ] {
+        let t = file(dir.path(), "bad.csv", text);
+        let (code, _, err) = run(&["tune", &d, "--spring-test", &t, "--out", o, "--no-plots"]);
+        assert_eq!(code, 2, "{text}: {err}");
+        assert!(err.contains(key), "{text}: {err}");
+    }
+}

@@ -1074,30 +1074,55 @@ fn stress_section(study: &Study, f: &RankedFile) -> String {
     )
 }
 
-/// The build-tolerance part of `report.md`.
+/// The build-tolerance part of `report.md`: untuned sensitivity, and (tuned ranking) the tuned
+/// residual, robustness, yield and the worst corner's setting.
 fn tolerance_section(f: &RankedFile) -> String {
+    let Some(t) = f.designs.iter().find_map(|d| d.tolerance) else {
+        return String::new();
+    };
+    let opt = |x: Option<f64>, d: usize| x.map_or("-".to_string(), |v| format!("{v:.d$}"));
     let rows: Vec<String> = f
         .designs
         .iter()
         .filter_map(|d| {
-            let t = d.tolerance?;
+            let tol = d.tolerance?;
+            let c = d.worst_corner.as_ref();
             Some(format!(
-                "| {} | {:.4} | {:.4} | {:.4} |\n",
+                "| {} | {:.4} | {:.4} | {:.4} | {} | {} | {} | {} | {} |\n",
                 d.rank,
                 d.worst_residual_nm,
-                t.worst_residual_with_assembly_tolerance_nm,
-                t.worst_residual_with_rate_tolerance_nm
+                tol.worst_residual_with_assembly_tolerance_nm,
+                tol.worst_residual_with_rate_tolerance_nm,
+                opt(d.tuned_residual_nm, 4),
+                d.robust.map_or("-", |r| if r { "yes" } else { "no" }),
+                opt(d.yield_percent, 1),
+                opt(c.and_then(|c| c.rope_change_mm), 0),
+                opt(c.and_then(|c| c.guide_change_mm), 0),
             ))
         })
         .collect();
-    let Some(t) = f.designs.iter().find_map(|d| d.tolerance) else {
-        return String::new();
+    let tuned = match (&f.tolerances, &f.adjustment, f.target_residual_nm) {
+        (Some(tl), Some(a), Some(target)) => format!(
+            "Tuned: the worst objective over the corners of ±{} % rate, ±{} % initial tension, \
+             ±{} % free length and ±{} mm positions, each after the best rope (±{} mm) and guide \
+             (±{} mm) setting; robust: at every corner that setting keeps every limit; yield: the \
+             share of {} random builds whose tuned objective (first-order statics, 10° poses) is at \
+             most {:.3} N·m. `tune --rank K` lists every corner.",
+            tl.rate_percent,
+            tl.initial_tension_percent,
+            tl.free_length_percent,
+            tl.position_m * 1e3,
+            a.rope_range_m * 1e3,
+            a.guide_range_m * 1e3,
+            f.yield_builds.unwrap_or(0),
+            target
+        ),
+        _ => "Ranked by the nominal residual: no tuning.".into(),
     };
     format!(
-        "\n## Build tolerance\n\nThe worst residual (objective) when l1, l_s and e are each off by ±{} mm (the worst of the 8 \
-         corners), and when the spring rate is off by ±{} % with nothing re-tuned. A residual far above the nominal one \
-         means the compensator must be tuned at assembly (adjust the rope length until Γcoup at 180° is zero).\n\n\
-         | rank | nominal (N·m) | ±{} mm assembly (N·m) | ±{} % rate (N·m) |\n|---:|---:|---:|---:|\n{}",
+        "\n## Build tolerance and tuning\n\nUntuned: the worst residual (objective) when l1, l_s and e are each off by ±{} mm (the \
+         worst of the 8 corners), and when the spring rate is off by ±{} % with nothing re-tuned. {tuned}\n\n\
+         | rank | nominal (N·m) | ±{} mm, untuned (N·m) | ±{} % rate, untuned (N·m) | tuned (N·m) | robust | yield (%) | worst corner: rope (mm) | guide (mm) |\n|---:|---:|---:|---:|---:|---|---:|---:|---:|\n{}",
         t.assembly_tolerance_m * 1e3,
         t.rate_tolerance_percent,
         t.assembly_tolerance_m * 1e3,
