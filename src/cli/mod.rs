@@ -8,8 +8,9 @@ use clap::{Parser, Subcommand};
 use gravcomp::error::{exit, Error};
 use gravcomp::io::design::{self, CatalogNeed, Overrides};
 use gravcomp::io::output::{claim, OutputDir, RunRecord};
+use gravcomp::io::ranked;
 use gravcomp::plots::Rendered;
-use gravcomp::study::Study;
+use gravcomp::study::{FixedCompensator, Study};
 
 mod catalog;
 mod evaluate;
@@ -114,6 +115,22 @@ fn load_study(path: &Path, overrides: &Overrides) -> Result<Study, Error> {
         eprintln!("warning: {w}");
     }
     Ok(study)
+}
+
+/// The design file's compensator, or with `--rank K` the design of rank K in `ranked` (default:
+/// ranked.json in the output folder), refused when that file holds another design's results.
+fn compensator(
+    study: &Study,
+    rank: Option<usize>,
+    ranked: Option<&Path>,
+    catalog: Option<&Path>,
+) -> Result<FixedCompensator, Error> {
+    let Some(k) = rank else {
+        return Ok(study.fixed_compensator()?.clone());
+    };
+    let path = ranked.map_or_else(|| study.output.dir.join("ranked.json"), Path::to_path_buf);
+    let file = ranked::read(&path)?;
+    ranked::ranked_compensator(study, &path, &file, k, catalog)
 }
 
 /// Create the study's output folder (before any long work, so a bad path fails fast),

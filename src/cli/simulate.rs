@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use gravcomp::error::{Error, InputError};
 use gravcomp::io::design::CatalogNeed;
-use gravcomp::io::{measured, ranked};
+use gravcomp::io::measured;
 use gravcomp::platform::Payload;
 use gravcomp::report::simulate::{
     plot_series, profile_label, table, time_series_csv, MoveSummary, SimulateSummary,
@@ -14,7 +14,7 @@ use gravcomp::report::{self, to_json};
 use gravcomp::study::{SimulationRequest, Study};
 use gravcomp::{plots, run_simulate, run_validate, run_validate_static};
 
-use super::{load_study, output_dir, print_stdout, write_plot, Format, OutputArgs};
+use super::{compensator, load_study, output_dir, print_stdout, write_plot, Format, OutputArgs};
 
 /// Arguments of `gravcomp simulate`.
 #[derive(clap::Args, Debug, Clone)]
@@ -111,17 +111,12 @@ pub(super) fn simulate(args: &SimulateArgs) -> Result<i32, Error> {
         )
         .into());
     };
-    let compensator = match args.rank {
-        None => study.fixed_compensator()?.clone(),
-        Some(k) => {
-            let path = args
-                .ranked
-                .clone()
-                .unwrap_or_else(|| study.output.dir.join("ranked.json"));
-            let file = ranked::read(&path)?;
-            ranked::ranked_compensator(&study, &path, &file, k, args.catalog.as_deref())?
-        }
-    };
+    let compensator = compensator(
+        &study,
+        args.rank,
+        args.ranked.as_deref(),
+        args.catalog.as_deref(),
+    )?;
     let out = output_dir(&study)?;
     let request = SimulationRequest {
         compensator,

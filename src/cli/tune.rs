@@ -6,14 +6,14 @@ use std::path::PathBuf;
 
 use gravcomp::error::Error;
 use gravcomp::io::design::CatalogNeed;
-use gravcomp::io::{ranked, tune};
+use gravcomp::io::tune;
 use gravcomp::report::build_sheet;
 use gravcomp::report::to_json;
 use gravcomp::report::tune::{table, TuneOutput};
 use gravcomp::study::TuneRequest;
 use gravcomp::{plots, run_tune};
 
-use super::{load_study, output_dir, print_stdout, write_plot, Format, OutputArgs};
+use super::{compensator, load_study, output_dir, print_stdout, write_plot, Format, OutputArgs};
 
 /// Arguments of `gravcomp tune`.
 #[derive(clap::Args, Debug, Clone)]
@@ -51,17 +51,12 @@ pub(super) fn run(args: &TuneArgs) -> Result<i32, Error> {
     };
     let overrides = args.output.overrides(args.catalog.as_deref(), need);
     let study = load_study(&args.design, &overrides)?;
-    let compensator = match args.rank {
-        None => study.fixed_compensator()?.clone(),
-        Some(k) => {
-            let path = args
-                .ranked
-                .clone()
-                .unwrap_or_else(|| study.output.dir.join("ranked.json"));
-            let file = ranked::read(&path)?;
-            ranked::ranked_compensator(&study, &path, &file, k, args.catalog.as_deref())?
-        }
-    };
+    let compensator = compensator(
+        &study,
+        args.rank,
+        args.ranked.as_deref(),
+        args.catalog.as_deref(),
+    )?;
     let measured = args
         .measured
         .as_deref()
