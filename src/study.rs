@@ -68,8 +68,7 @@ use crate::mechanism::{Compensator, RodLimits};
 use crate::model::{Arm, Spring};
 use crate::platform::{IdentifiedMasses, Link, Motor, Payload, Platform, PoseRange};
 use crate::ranking::{check, check_and_rank, CheckedDesign, DynamicSummary, RankingSetup};
-use crate::search::objective::WeightedPayload;
-use crate::search::tuning::{robustness, Deviation, Robustness, TunedBuild, Tuner};
+use crate::search::tuning::{robustness, Deviation, Robustness, TunedBuild};
 use crate::search::tuning::{Adjustment, Tolerances};
 use crate::search::Assessment;
 use crate::search::{
@@ -607,19 +606,6 @@ impl Study {
     }
 }
 
-/// A tuner for payload `mass` alone.
-fn payload_tuner<'a>(study: &'a Study, mass: f64) -> Tuner<'a> {
-    Tuner::new(
-        &study.platform,
-        study.rod,
-        study.poses.grid(),
-        study.search.objective,
-        vec![WeightedPayload { mass, weight: 1.0 }],
-        study.adjustment,
-        study.search.tuning_step_deg,
-    )
-}
-
 /// Tune the requested compensator: every payload alone, every tolerance corner, and the arm as
 /// measured or the springs as tested.
 pub fn run_tune(study: &Study, request: &TuneRequest) -> Result<TuneReport, Error> {
@@ -652,7 +638,10 @@ pub fn run_tune(study: &Study, request: &TuneRequest) -> Result<TuneReport, Erro
         .platform
         .payloads
         .iter()
-        .map(|p| (p.mass, payload_tuner(study, p.mass).tune(&m, &zero)))
+        .map(|p| {
+            let t = problem.payload_tuner(p.mass, study.search.tuning_step_deg);
+            (p.mass, t.tune(&m, &zero))
+        })
         .collect();
     let robustness = robustness(&tuner, &m, &study.tolerances);
     let measured = match &request.measured {

@@ -9,6 +9,7 @@ use nalgebra::{Matrix2, Vector2};
 use crate::mechanism::{Mechanism, SpringRating};
 use crate::model::{Arm, Spring};
 use crate::platform::Platform;
+use crate::search::tuning::Deviation;
 
 /// Static torques measured with the compensator installed, adjustments at their nominal
 /// settings (`tune --measured`).
@@ -150,14 +151,16 @@ pub fn fit_as_built(
     let k0 = m.stiffness();
     let (mut k, mut e) = (k0, m.pre_extension);
     let (hk, he) = (1e-6 * k0, 1e-7);
-    let mut jtj = Matrix2::zeros();
-    let mut r = Vec::new();
-    for _ in 0..30 {
-        r = model(k, e)?
+    let residual = |k: f64, e: f64| -> Result<Vec<f64>, FitError> {
+        Ok(model(k, e)?
             .iter()
             .zip(&data.coupling_torque_nm)
             .map(|(g, meas)| g - meas)
-            .collect();
+            .collect())
+    };
+    let mut jtj = Matrix2::zeros();
+    for _ in 0..30 {
+        let r = residual(k, e)?;
         let (kp, km) = (model(k + hk, e)?, model(k - hk, e)?);
         let (ep, em) = (model(k, e + he)?, model(k, e - he)?);
         jtj = Matrix2::zeros();
@@ -176,14 +179,9 @@ pub fn fit_as_built(
             break;
         }
     }
-    let r_final: Vec<f64> = model(k, e)?
-        .iter()
-        .zip(&data.coupling_torque_nm)
-        .map(|(g, meas)| g - meas)
-        .collect();
-    if !r_final.is_empty() {
-        r = r_final;
-    }
+    // The residual at the estimate (the loop's is one step behind; the Jacobian barely moves
+    // over that converged step).
+    let r = residual(k, e)?;
     let ss: f64 = r.iter().map(|x| x * x).sum();
     let fit_rms_nm = (ss / n as f64).sqrt();
     let bare = (0..n)
@@ -313,7 +311,7 @@ pub fn tested_deviation(
     let n = fits.len().max(1) as f64;
     let k = fits.iter().map(|f| f.rate).sum::<f64>() / n;
     let fi = fits.iter().map(|f| f.initial_tension).sum::<f64>() / n;
-    crate::search::tuning::Deviation {
+    Deviation {
         rate: k / rating.rate - 1.0,
         initial_tension: if rating.initial_tension > 0.0 {
             fi / rating.initial_tension - 1.0

@@ -213,13 +213,7 @@ pub fn table(o: &TuneOutput) -> String {
     }
     s += "\ntolerance corners (rate, initial tension, free length in %; l1, l_s in mm)\n  rate    F_i     L0    l1   l_s   rope  guide  worst|Γ|  in range  in ratings\n";
     for c in &o.tolerance_corners {
-        let d = c.deviation.unwrap_or(super::tuning::DeviationRow {
-            rate_percent: 0.0,
-            initial_tension_percent: 0.0,
-            free_length_percent: 0.0,
-            l1_mm: 0.0,
-            l_s_mm: 0.0,
-        });
+        let d = c.deviation.unwrap_or_default();
         s += &format!(
             "{:>6.1} {:>6.1} {:>6.1} {:>5.1} {:>5.1} {:>6} {:>6} {:>9} {:>9} {:>11}\n",
             d.rate_percent,

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::search::tuning::{Adjustment, Deviation, TunedBuild};
 
 /// A realisation's deviations, as in `worst_corner` and `tolerance_corners[]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct DeviationRow {
     /// Spring rate off by (%).
     pub rate_percent: f64,

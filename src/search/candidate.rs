@@ -220,10 +220,23 @@ pub fn fill_rows(terms: &[Term], l1: f64, l_s: f64, k: f64, rows: &mut Vec<(f64,
     }));
 }
 
-/// min over e ∈ [lo, hi] of the objective of the rows: (argmin, value).
+/// min over e ∈ [lo, hi] of the objective of the rows: (argmin, value), e to 1e-13 of the
+/// window.
 pub fn minimise_1d(objective: Objective, rows: &[(f64, f64)], lo: f64, hi: f64) -> (f64, f64) {
+    minimise_1d_to(objective, rows, lo, hi, 1e-13 * (1.0 + hi - lo))
+}
+
+/// [`minimise_1d`] with the max objective's bisection stopped once the bracket is `tol` (m)
+/// wide (the least-squares e is exact).
+pub fn minimise_1d_to(
+    objective: Objective,
+    rows: &[(f64, f64)],
+    lo: f64,
+    hi: f64,
+    tol: f64,
+) -> (f64, f64) {
     match objective {
-        Objective::Max => minimax_1d(rows, lo, hi),
+        Objective::Max => minimax_1d(rows, lo, hi, tol),
         Objective::Rms => least_squares_1d(rows, lo, hi),
     }
 }
@@ -244,7 +257,7 @@ pub fn value_1d(objective: Objective, rows: &[(f64, f64)], e: f64) -> f64 {
 
 /// min over e ∈ [lo, hi] of max_k |a_k + b_k e|: convex, so bisection on the sign of a
 /// subgradient, to 1e-13 of the window.
-fn minimax_1d(rows: &[(f64, f64)], lo: f64, hi: f64) -> (f64, f64) {
+fn minimax_1d(rows: &[(f64, f64)], lo: f64, hi: f64, tol: f64) -> (f64, f64) {
     let eval = |e: f64| {
         let mut worst = (0.0, 0.0);
         for &(a, b) in rows {
@@ -257,7 +270,7 @@ fn minimax_1d(rows: &[(f64, f64)], lo: f64, hi: f64) -> (f64, f64) {
     };
     let (mut l, mut h) = (lo, hi);
     for _ in 0..64 {
-        if h - l <= 1e-13 * (1.0 + hi - lo) {
+        if h - l <= tol {
             break;
         }
         let m = 0.5 * (l + h);

@@ -210,10 +210,10 @@ pub struct SearchProblem<'a> {
     pub adjustment: Adjustment,
 }
 
-impl SearchProblem<'_> {
+impl<'a> SearchProblem<'a> {
     /// The tuner of this problem's designs: its objective over the weighted payloads, the
     /// setting picked by the convex stage on poses `step_deg` apart.
-    pub fn tuner(&self, step_deg: f64) -> Tuner<'_> {
+    pub fn tuner(&self, step_deg: f64) -> Tuner<'a> {
         let payloads = Evaluator::new(self.platform, self.poses, self.config.objective).payloads;
         Tuner::new(
             self.platform,
@@ -227,26 +227,26 @@ impl SearchProblem<'_> {
     }
 
     /// One tuner per payload outside the objective (weight 0), for that payload alone.
-    pub fn other_payload_tuners(&self, step_deg: f64) -> Vec<Tuner<'_>> {
+    pub fn other_payload_tuners(&self, step_deg: f64) -> Vec<Tuner<'a>> {
         self.platform
             .payloads
             .iter()
             .filter(|p| p.weight == 0.0)
-            .map(|p| {
-                Tuner::new(
-                    self.platform,
-                    self.rod,
-                    self.poses,
-                    self.config.objective,
-                    vec![objective::WeightedPayload {
-                        mass: p.mass,
-                        weight: 1.0,
-                    }],
-                    self.adjustment,
-                    step_deg,
-                )
-            })
+            .map(|p| self.payload_tuner(p.mass, step_deg))
             .collect()
+    }
+
+    /// A tuner for payload `mass` alone.
+    pub fn payload_tuner(&self, mass: f64, step_deg: f64) -> Tuner<'a> {
+        Tuner::new(
+            self.platform,
+            self.rod,
+            self.poses,
+            self.config.objective,
+            vec![objective::WeightedPayload { mass, weight: 1.0 }],
+            self.adjustment,
+            step_deg,
+        )
     }
 
     /// The yield's target: `config.target_residual_nm`, or 1 % of the tuned payload's largest
@@ -662,15 +662,9 @@ pub fn sweep(
             corners: &corners,
             others: &others,
         };
-        let find = |d: &RankedDesign| {
-            catalog
-                .parts
-                .iter()
-                .find(|p| p.vendor == d.vendor && p.part_number == d.part_number)
-        };
         designs = designs
             .into_par_iter()
-            .map(|d| match find(&d) {
+            .map(|d| match catalog.find(Some(&d.vendor), &d.part_number) {
                 Some(part) => tuned::retune(&ctx, &how, part, d),
                 None => d,
             })

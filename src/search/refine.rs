@@ -48,36 +48,55 @@ struct Problem<'c, 'a> {
     evaluator: &'c Evaluator<'a>,
 }
 
+/// Nelder–Mead parameters [l1, l_s, s] → the geometry inside the bounds, e the fraction s of
+/// the pre-extension window that keeps `rating`'s limits (with `room`), and the penalty for
+/// having had to clamp; `None` when no pre-extension is admissible there.
+pub fn decode_geometry(
+    ctx: &SearchContext,
+    rating: &SpringRating,
+    room: (f64, f64),
+    p: &[f64],
+) -> (Option<Geometry>, f64) {
+    let b = ctx.problem.bounds;
+    let l1 = p[0].clamp(b.l1.0, b.l1.1);
+    let l_s = p[1].clamp(b.l_s.0, b.l_s.1);
+    let s = p[2].clamp(0.0, 1.0);
+    let penalty = PENALTY * ((p[0] - l1).abs() + (p[1] - l_s).abs() + (p[2] - s).abs());
+    let w = window_at(ctx, rating, l1, l_s, room);
+    if !w.is_open() {
+        return (None, penalty + PENALTY * (w.lo - w.hi));
+    }
+    let geometry = Geometry {
+        l1,
+        l_s,
+        pre_extension: w.lo + s * w.width(),
+    };
+    (Some(geometry), penalty)
+}
+
+/// Where a geometry sits in its window: the inverse of [`decode_geometry`].
+pub fn encode_geometry(
+    ctx: &SearchContext,
+    rating: &SpringRating,
+    room: (f64, f64),
+    g: &Geometry,
+) -> [f64; 3] {
+    let w = window_at(ctx, rating, g.l1, g.l_s, room);
+    let s = if w.width() > 0.0 {
+        ((g.pre_extension - w.lo) / w.width()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    [g.l1, g.l_s, s]
+}
+
 impl Problem<'_, '_> {
-    /// Parameters [l1, l_s, s] → geometry (inside the bounds and the window) and the penalty
-    /// for having had to clamp; `None` when no pre-extension is admissible there.
     fn decode(&self, p: &[f64]) -> (Option<Geometry>, f64) {
-        let b = self.ctx.problem.bounds;
-        let l1 = p[0].clamp(b.l1.0, b.l1.1);
-        let l_s = p[1].clamp(b.l_s.0, b.l_s.1);
-        let s = p[2].clamp(0.0, 1.0);
-        let penalty = PENALTY * ((p[0] - l1).abs() + (p[1] - l_s).abs() + (p[2] - s).abs());
-        let w = window_at(self.ctx, &self.rating, l1, l_s, self.room);
-        if !w.is_open() {
-            return (None, penalty + PENALTY * (w.lo - w.hi));
-        }
-        let geometry = Geometry {
-            l1,
-            l_s,
-            pre_extension: w.lo + s * w.width(),
-        };
-        (Some(geometry), penalty)
+        decode_geometry(self.ctx, &self.rating, self.room, p)
     }
 
-    /// Where a geometry sits in its window: the inverse of `decode` for s.
     fn encode(&self, g: &Geometry) -> [f64; 3] {
-        let w = window_at(self.ctx, &self.rating, g.l1, g.l_s, self.room);
-        let s = if w.width() > 0.0 {
-            ((g.pre_extension - w.lo) / w.width()).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        [g.l1, g.l_s, s]
+        encode_geometry(self.ctx, &self.rating, self.room, g)
     }
 }
 

@@ -12,7 +12,7 @@ use super::candidate::finish;
 use super::context::SearchContext;
 use super::nelder_mead::{minimise, simplex, Run};
 use super::objective::Geometry;
-use super::refine::{window_at, PENALTY};
+use super::refine::{decode_geometry, encode_geometry, PENALTY};
 use super::tuning::{robustness, Deviation, Tuner};
 use super::RankedDesign;
 use crate::catalog::SpringPart;
@@ -35,32 +35,23 @@ impl TunedCost<'_, '_> {
     /// [l1, l_s, s] → the mechanism (e the fraction s of the nominal window, so the nominal
     /// design stays within its limits) and the clamping penalty.
     fn decode(&self, p: &[f64]) -> (Option<Mechanism>, f64) {
-        let b = self.ctx.problem.bounds;
-        let l1 = p[0].clamp(b.l1.0, b.l1.1);
-        let l_s = p[1].clamp(b.l_s.0, b.l_s.1);
-        let s = p[2].clamp(0.0, 1.0);
-        let penalty = PENALTY * ((p[0] - l1).abs() + (p[1] - l_s).abs() + (p[2] - s).abs());
-        let w = window_at(self.ctx, &self.base.rating, l1, l_s, (0.0, 0.0));
-        if !w.is_open() {
-            return (None, penalty + PENALTY * (w.lo - w.hi));
-        }
-        let m = Mechanism {
-            l1,
-            l_s,
-            pre_extension: w.lo + s * w.width(),
+        let (g, penalty) = decode_geometry(self.ctx, &self.base.rating, (0.0, 0.0), p);
+        let m = g.map(|g| Mechanism {
+            l1: g.l1,
+            l_s: g.l_s,
+            pre_extension: g.pre_extension,
             ..*self.base
-        };
-        (Some(m), penalty)
+        });
+        (m, penalty)
     }
 
     fn encode(&self, m: &Mechanism) -> Vec<f64> {
-        let w = window_at(self.ctx, &m.rating, m.l1, m.l_s, (0.0, 0.0));
-        let s = if w.width() > 0.0 {
-            ((m.pre_extension - w.lo) / w.width()).clamp(0.0, 1.0)
-        } else {
-            0.0
+        let g = Geometry {
+            l1: m.l1,
+            l_s: m.l_s,
+            pre_extension: m.pre_extension,
         };
-        vec![m.l1, m.l_s, s]
+        encode_geometry(self.ctx, &m.rating, (0.0, 0.0), &g).to_vec()
     }
 }
 

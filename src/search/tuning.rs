@@ -18,7 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::assess::{assess, check_springs};
-use super::candidate::{fill_rows, minimise_1d, terms_on, value_1d, Term};
+use super::candidate::{fill_rows, minimise_1d_to, terms_on, value_1d, Term};
 use super::objective::{rigid_rope_range, Evaluator, Objective, WeightedPayload};
 use super::window::PreExtensionWindow;
 use crate::mechanism::{Mechanism, RodLimits, SpringRating, Usage};
@@ -259,31 +259,9 @@ const TERMS_QUANTUM_M: f64 = 1e-4;
 const GUIDE_STRIDE: i64 = 5;
 
 /// The e in [lo, hi] that minimises the rows' objective, to 1e-7 m (the rope's steps are
-/// millimetres): bisection on a subgradient (max) or the clamped least-squares e (rms).
+/// millimetres).
 fn argmin_1d(objective: Objective, rows: &[(f64, f64)], lo: f64, hi: f64) -> f64 {
-    if objective == Objective::Rms {
-        return minimise_1d(objective, rows, lo, hi).0;
-    }
-    let slope = |e: f64| {
-        let mut worst = (0.0, 0.0);
-        for &(a, b) in rows {
-            let r = a + b * e;
-            if r.abs() > worst.0 {
-                worst = (r.abs(), if r >= 0.0 { b } else { -b });
-            }
-        }
-        worst.1
-    };
-    let (mut l, mut h) = (lo, hi);
-    while h - l > 1e-7 {
-        let mid = 0.5 * (l + h);
-        if slope(mid) > 0.0 {
-            h = mid;
-        } else {
-            l = mid;
-        }
-    }
-    0.5 * (l + h)
+    minimise_1d_to(objective, rows, lo, hi, 1e-7).0
 }
 
 /// Tunes built designs: what a builder can adjust, on which poses, for which payloads.
@@ -303,6 +281,10 @@ pub struct Tuner<'a> {
     pub adjustment: Adjustment,
     /// Poses of the convex stage that picks the setting (a subset of `poses`).
     pub proxy_poses: PoseGrid,
+    /// The flexible objective on `poses`: what a tuning is scored by.
+    full: Evaluator<'a>,
+    /// The flexible objective on `proxy_poses`: the descent between settings.
+    coarse: Evaluator<'a>,
 }
 
 /// The convex stage's pick for one realisation.
@@ -355,14 +337,23 @@ impl<'a> Tuner<'a> {
         adjustment: Adjustment,
         proxy_step_deg: f64,
     ) -> Tuner<'a> {
+        let proxy_poses = poses.coarsened(proxy_step_deg.to_radians());
+        let evaluator = |grid| Evaluator {
+            platform,
+            payloads: payloads.clone(),
+            grid,
+            objective,
+        };
         Tuner {
+            full: evaluator(poses),
+            coarse: evaluator(proxy_poses),
             platform,
             rod,
             poses,
             objective,
             payloads,
             adjustment,
-            proxy_poses: poses.coarsened(proxy_step_deg.to_radians()),
+            proxy_poses,
         }
     }
 
@@ -470,7 +461,11 @@ impl<'a> Tuner<'a> {
                 }
             }
             // Do the limits bind? The rope's optimum at the chosen guide setting with the
-            // limits ignored (the range kept), against the window.
+            // limits ignored (the range kept), against the window. The yield (`stop_below`)
+            // asks only whether a setting meets the target, so it skips this.
+            if stop_below.is_some() {
+                continue;
+            }
             let step = self.adjustment.rope_step_m;
             let reach = self.adjustment.rope_steps() as f64 * step;
             for &j in &group {
@@ -581,16 +576,9 @@ impl<'a> Tuner<'a> {
     }
 
     /// The flexible objective of `m` built with `d` and set to `s`; `None` if the statics fail.
-    fn flexible(&self, m: &Mechanism, d: &Deviation, s: Setting, grid: PoseGrid) -> Option<f64> {
+    fn flexible(&self, m: &Mechanism, d: &Deviation, s: Setting, ev: &Evaluator) -> Option<f64> {
         let (r, g) = self.adjustment.lengths(s);
-        let b = built(m, d, r, g);
-        let ev = Evaluator {
-            platform: self.platform,
-            payloads: self.payloads.clone(),
-            grid,
-            objective: self.objective,
-        };
-        ev.score(b.spring()).ok().map(|sc| sc.value)
+        ev.score(built(m, d, r, g).spring()).ok().map(|sc| sc.value)
     }
 
     /// Tune `m` for realisation `d`: the convex stage's pick, polished by single rope and guide
@@ -619,7 +607,7 @@ impl<'a> Tuner<'a> {
         let mut s = p.setting;
         // The descent runs on the convex stage's poses (a subset of the scoring ones); the
         // setting it ends on is scored on every pose.
-        let coarse = self.proxy_poses;
+        let coarse = &self.coarse;
         let Some(mut v) = self.flexible(m, d, s, coarse) else {
             return none;
         };
@@ -655,7 +643,7 @@ impl<'a> Tuner<'a> {
                 None => break,
             }
         }
-        let Some(v) = self.flexible(m, d, s, self.poses) else {
+        let Some(v) = self.flexible(m, d, s, &self.full) else {
             return none;
         };
         let (r, g) = self.adjustment.lengths(s);
