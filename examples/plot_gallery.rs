@@ -52,6 +52,7 @@ fn run() -> Result<(), Error> {
             stiffness: 2.0 * *per_side as f64 * k,
             l1: *l1,
             l_s: *l_s,
+            anchor_x: 0.0,
             pre_extension: 0.0,
         };
         add_candidate(&mut plot, label, rank + 1, &study.evaluate_spring(spring)?);

@@ -5,10 +5,11 @@
 //! The springs hang from a support at height H on the rod; the rope runs from their lower hook
 //! down the rod to the guide at l_s, then to B on the link (MODEL.md, "The real mechanism").
 //! With the turnbuckle at its set point the rope is ρ = H − h_w − L0 − l_s − c long whatever
-//! the pose (x = |AB| + c, (R1)): the hook moves, not the rope.
+//! the pose (x = |AB| + c, (R1)): the hook moves, not the rope. A direct spring hangs from its
+//! anchor at A (with its cable, if any) and hooks onto B itself (MODEL.md, (M3)).
 
 use crate::catalog::SpringPart;
-use crate::mechanism::{Mechanism, RodLimits};
+use crate::mechanism::{Mechanism, MechanismKind, RodLimits};
 use crate::model::Arm;
 use crate::platform::{Platform, PoseRange};
 use crate::search::tuning::{Adjustment, Robustness};
@@ -39,14 +40,17 @@ pub struct BuildSheet {
     /// Springs in all.
     pub quantity: usize,
     /// Height of the springs' support above the motor axis H (m): what the nominal build and
-    /// every tuned tolerance corner need, rounded up to 5 mm.
-    pub support_height_m: f64,
+    /// every tuned tolerance corner need, rounded up to 5 mm; `None` for the direct kind.
+    pub support_height_m: Option<f64>,
     /// The rod limit of the design file (m).
     pub rod_height_limit_m: f64,
     /// Hooks, shackles and rope ends along the rod h_w (m).
     pub hardware_allowance_m: f64,
-    /// Rope from the spring's lower hook to B, turnbuckle at its set point (m).
-    pub rope_length_m: f64,
+    /// Rope from the spring's lower hook to B, turnbuckle at its set point (m); `None` for the
+    /// direct kind.
+    pub rope_length_m: Option<f64>,
+    /// The cable between a direct spring's hook and its anchor (m); 0 for the rope kind.
+    pub cable_m: f64,
     /// The spring's length at 90°, 180° and 270° (tuned payload, deflection included).
     pub spring_lengths: Vec<SpringLength>,
     /// What can be adjusted.
@@ -109,13 +113,13 @@ pub fn build_sheet(
         .to_vec();
     // The rod must carry the longest spring of the nominal build and of every tuned corner.
     let grid = inputs.poses.grid();
-    let (_, r_hi) = crate::search::objective::rigid_rope_range(m.l1, m.l_s, &grid);
-    let mut need = m.usage(r_hi, r_hi, &inputs.rod).rod_height_m;
+    let (_, r_hi) = crate::search::objective::rigid_rope_range(m.l1, m.l_s, m.anchor_x, &grid);
+    let mut need = m.usage(r_hi, r_hi, &inputs.rod).rod_height_m.unwrap_or(0.0);
     let (mut rope_needed, mut guide_needed) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
     if let Some(r) = robustness {
         for c in &r.corners {
-            if let Some(u) = c.usage {
-                need = need.max(u.rod_height_m);
+            if let Some(h) = c.usage.and_then(|u| u.rod_height_m) {
+                need = need.max(h);
             }
             if let Some(s) = c.setting {
                 let (dr, dg) = inputs.adjustment.lengths(s);
@@ -126,15 +130,18 @@ pub fn build_sheet(
     }
     let support = ((need / 0.005).ceil() * 0.005).min(inputs.rod.height_limit.max(need));
     let hw = inputs.rod.hardware_allowance;
+    let rope = support - hw - m.rating.free_length - m.l_s - m.rope_offset();
+    let over_guide = m.kind == MechanismKind::RopeOverGuide;
     BuildSheet {
         design: inputs.design.to_string(),
         part: part.clone(),
         mechanism: *m,
         quantity: m.count.total(),
-        support_height_m: support,
+        support_height_m: over_guide.then_some(support),
         rod_height_limit_m: inputs.rod.height_limit,
         hardware_allowance_m: hw,
-        rope_length_m: support - hw - m.rating.free_length - m.l_s - m.rope_offset(),
+        rope_length_m: over_guide.then_some(rope),
+        cable_m: m.cable(),
         spring_lengths,
         adjustment: inputs.adjustment,
         rope_needed_m: rope_needed,

@@ -62,9 +62,40 @@ pub struct RodLimits {
     pub slack_margin: f64,
 }
 
+/// How the springs reach the link (design file `[mechanism] kind`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MechanismKind {
+    /// The paper's: springs on a rod pull a wire rope over a guide at A to B; the rope's length
+    /// sets the pre-extension.
+    #[default]
+    RopeOverGuide,
+    /// Each spring spans anchor A and attachment B itself, with an optional short cable in
+    /// series; the part and the cable fix the pre-extension (MODEL.md, (M3)).
+    Direct,
+}
+
+impl MechanismKind {
+    /// The snake_case name used in the design file and every output.
+    pub fn code(&self) -> &'static str {
+        match self {
+            MechanismKind::RopeOverGuide => "rope_over_guide",
+            MechanismKind::Direct => "direct",
+        }
+    }
+}
+
+impl fmt::Display for MechanismKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.code())
+    }
+}
+
 /// A buildable compensator: rated springs, their count, the geometry and the pre-extension.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mechanism {
+    /// Rope over a guide, or the spring spanning A and B directly.
+    pub kind: MechanismKind,
     /// The part's rating.
     pub rating: SpringRating,
     /// How many.
@@ -73,7 +104,10 @@ pub struct Mechanism {
     pub l1: f64,
     /// l_s (m).
     pub l_s: f64,
-    /// e = c + F_i/k_i (m); 0 is the zero-free-length setting.
+    /// x_A (m): the anchor's offset from the vertical through the motor axis.
+    pub anchor_x: f64,
+    /// e = c + F_i/k_i (m); 0 is the zero-free-length setting. For the direct kind it is
+    /// F_i/k_i − L0 − cable (MODEL.md, (M3)).
     pub pre_extension: f64,
 }
 
@@ -90,8 +124,9 @@ pub struct Usage {
     pub extension_used_percent: f64,
     /// Largest force as a share of the rated maximum load.
     pub load_used_percent: f64,
-    /// Rod height needed: l_s + L0 + largest extension + hardware allowance (m).
-    pub rod_height_m: f64,
+    /// Rod height needed: l_s + L0 + largest extension + hardware allowance (m); `None` for the
+    /// direct kind, which has no rod.
+    pub rod_height_m: Option<f64>,
 }
 
 /// Every limit a design is checked against, statically and along a move.
@@ -182,6 +217,7 @@ impl Mechanism {
             stiffness: self.stiffness(),
             l1: self.l1,
             l_s: self.l_s,
+            anchor_x: self.anchor_x,
             pre_extension: self.pre_extension,
         }
     }
@@ -189,6 +225,15 @@ impl Mechanism {
     /// c = e − F_i/k_i: extension = d + c.
     pub fn rope_offset(&self) -> f64 {
         self.pre_extension - self.rating.tension_offset()
+    }
+
+    /// The cable in series with a direct spring: −c − L0 (m), from x = d − L0 − cable
+    /// (MODEL.md, (M3)); 0 for the rope kind, whose rope is not a separate part of the path.
+    pub fn cable(&self) -> f64 {
+        match self.kind {
+            MechanismKind::RopeOverGuide => 0.0,
+            MechanismKind::Direct => -self.rope_offset() - self.rating.free_length,
+        }
     }
 
     /// Spring extension beyond free length x = d + c at rope length d (m).
@@ -211,7 +256,8 @@ impl Mechanism {
             force_max_n: f_max,
             extension_used_percent: 100.0 * x_max / self.rating.usable_extension(),
             load_used_percent: 100.0 * f_max / self.rating.max_load,
-            rod_height_m: self.l_s + self.rating.free_length + x_max + rod.hardware_allowance,
+            rod_height_m: (self.kind == MechanismKind::RopeOverGuide)
+                .then(|| self.l_s + self.rating.free_length + x_max + rod.hardware_allowance),
         }
     }
 
@@ -223,7 +269,7 @@ impl Mechanism {
                 Limit::Slack => u.extension_min_m < rod.slack_margin,
                 Limit::OverExtension => u.extension_max_m > self.rating.max_extension,
                 Limit::OverLoad => u.force_max_n > self.rating.max_load,
-                Limit::RodHeight => u.rod_height_m > rod.height_limit,
+                Limit::RodHeight => u.rod_height_m.is_some_and(|h| h > rod.height_limit),
                 _ => false,
             })
             .collect()
@@ -250,7 +296,8 @@ impl Mechanism {
                     ),
                     _ => format!(
                         "the rod must reach {:.3} m > its limit {} m",
-                        u.rod_height_m, rod.height_limit
+                        u.rod_height_m.unwrap_or(f64::NAN),
+                        rod.height_limit
                     ),
                 },
             })
@@ -341,6 +388,8 @@ mod tests {
     fn total_force_is_k_times_d_plus_e() {
         // n (F_i + k_i (d + c)) = K (d + e) with e = c + F_i/k_i.
         let m = Mechanism {
+            kind: MechanismKind::RopeOverGuide,
+            anchor_x: 0.0,
             rating: rating(),
             count: SpringCount {
                 per_side: 2,
@@ -358,6 +407,8 @@ mod tests {
     #[test]
     fn violations_are_all_reported() {
         let m = Mechanism {
+            kind: MechanismKind::RopeOverGuide,
+            anchor_x: 0.0,
             rating: rating(),
             count: SpringCount {
                 per_side: 1,

@@ -16,6 +16,7 @@
 //!     stiffness: 597.8,
 //!     l1: 0.25,
 //!     l_s: 0.297,
+//!     anchor_x: 0.0,
 //!     pre_extension: 0.0,
 //! }));
 //! let evaluation = run_evaluate(&study).unwrap();
@@ -210,6 +211,10 @@ impl Study {
                 l_s: (0.1, 0.6),
                 springs_per_side: (1, 3),
                 sides: 2,
+                kind: crate::mechanism::MechanismKind::RopeOverGuide,
+                anchor_x: (0.0, 0.0),
+                cable_max: 0.0,
+                independent_geometry: false,
             },
             rod: RodLimits {
                 height_limit: 1.5,

@@ -612,6 +612,8 @@ fn failing_candidates_list_every_reason() {
         max_load: 40.0,
     };
     let mech = Mechanism {
+        kind: gravcomp::mechanism::MechanismKind::RopeOverGuide,
+        anchor_x: 0.0,
         rating,
         count: SpringCount {
             per_side: 2,

@@ -12,6 +12,7 @@ fn random_spring(rng: &mut Rng) -> Spring {
         stiffness: rng.uniform(100.0, 2000.0),
         l1: rng.uniform(0.1, 0.6),
         l_s: rng.uniform(0.1, 0.6),
+        anchor_x: 0.0,
         pre_extension: rng.uniform(-0.05, 0.1),
     }
 }
@@ -85,6 +86,7 @@ fn zero_free_length_identity() {
                 stiffness: k,
                 l1,
                 l_s,
+                anchor_x: 0.0,
                 pre_extension: 0.0,
             },
         );

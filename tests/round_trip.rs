@@ -96,6 +96,8 @@ fn the_tolerance_check_scores_with_the_runs_objective() {
     for d in &file.designs {
         let part = cat.find(Some(&d.vendor), &d.part_number).unwrap();
         let m = Mechanism {
+            kind: gravcomp::mechanism::MechanismKind::RopeOverGuide,
+            anchor_x: 0.0,
             rating: part.rating,
             count: SpringCount {
                 per_side: d.springs_per_side,

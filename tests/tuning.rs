@@ -27,6 +27,8 @@ fn part() -> SpringPart {
 /// l_s 0.10 m, e 42 mm (a tuned-ranking design of the shipped sweep, rounded).
 fn design(rating: SpringRating) -> Mechanism {
     Mechanism {
+        kind: gravcomp::mechanism::MechanismKind::RopeOverGuide,
+        anchor_x: 0.0,
         rating,
         count: SpringCount {
             per_side: 2,
@@ -247,12 +249,13 @@ fn build_sheet_rope_length_follows_the_rope_path() {
     let b = (m.l1 * theta_a.cos(), m.l1 * theta_a.sin());
     let ab = (b.0 - 0.0).hypot(b.1 - m.l_s);
     let spring_length = p.rating.free_length + ab + m.rope_offset();
-    let hook = sheet.support_height_m - study.rod.hardware_allowance - spring_length;
+    let support = sheet.support_height_m.expect("the rope kind has a rod");
+    let hook = support - study.rod.hardware_allowance - spring_length;
     let rope = (hook - m.l_s) + ab;
+    let rope_length = sheet.rope_length_m.expect("the rope kind has a rope");
     assert!(
-        (sheet.rope_length_m - rope).abs() < 1e-9,
-        "{} vs {rope}",
-        sheet.rope_length_m
+        (rope_length - rope).abs() < 1e-9,
+        "{rope_length} vs {rope}"
     );
     assert!(hook > m.l_s, "the hook hangs above the guide");
     assert!((sheet.spring_length_at_assembly_m() - spring_length).abs() < 1e-9);

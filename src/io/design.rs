@@ -19,7 +19,7 @@ use crate::dynamics::trajectory::{
 };
 use crate::error::{Error, InputError, Location, Warning};
 use crate::materials::MaterialTable;
-use crate::mechanism::{Compensator, Mechanism, RodLimits, SpringCount};
+use crate::mechanism::{Compensator, Mechanism, MechanismKind, RodLimits, SpringCount};
 use crate::model::Spring;
 use crate::platform::geometry::{
     Beam, GeometryError, LinkGeometry, Material, NamedMaterial, PointMass, Section,
@@ -55,6 +55,13 @@ struct RawDesign {
     duty: Option<RawDuty>,
     tolerances: Option<RawTolerances>,
     adjustment: Option<RawAdjustment>,
+    mechanism: Option<RawMechanism>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMechanism {
+    kind: Option<S<String>>,
 }
 
 #[derive(Deserialize)]
@@ -152,7 +159,9 @@ struct RawCompensator {
     sides: Option<S<i64>>,
     l1_m: S<f64>,
     l_s_m: S<f64>,
+    anchor_x_m: Option<S<f64>>,
     pre_extension_m: Option<S<f64>>,
+    cable_m: Option<S<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -165,9 +174,13 @@ struct RawSearch {
     springs_per_side_min: S<i64>,
     springs_per_side_max: S<i64>,
     sides: S<i64>,
-    rod_height_limit_m: S<f64>,
-    hardware_allowance_m: S<f64>,
+    rod_height_limit_m: Option<S<f64>>,
+    hardware_allowance_m: Option<S<f64>>,
     slack_margin_m: Option<S<f64>>,
+    anchor_x_min_m: Option<S<f64>>,
+    anchor_x_max_m: Option<S<f64>>,
+    cable_max_m: Option<S<f64>>,
+    independent_geometry: Option<S<bool>>,
     assembly_tolerance_m: Option<S<f64>>,
     rate_tolerance_percent: Option<S<f64>>,
     objective: Option<S<String>>,
@@ -218,9 +231,14 @@ enum StiffnessSpec {
 #[derive(Debug, Clone, PartialEq)]
 struct CompensatorSpec {
     stiffness: StiffnessSpec,
+    kind: MechanismKind,
     l1: f64,
     l_s: f64,
+    anchor_x: f64,
+    /// e (m); for direct catalog springs it follows from the part and `cable`.
     pre_extension: f64,
+    /// The cable of a direct catalog spring (m).
+    cable: f64,
 }
 
 /// The search keys of the file.
@@ -240,13 +258,17 @@ struct SearchSpec {
 impl SearchSpec {
     /// What a command that does not search uses when the file has no `[search]`: no rod limit
     /// (the dynamic check then checks the spring's own ratings only) and the default tolerances.
-    fn unused(length: f64) -> SearchSpec {
+    fn unused(length: f64, kind: MechanismKind) -> SearchSpec {
         SearchSpec {
             bounds: SearchBounds {
                 l1: (0.1 * length, 0.5 * length),
                 l_s: (0.1 * length, 0.5 * length),
                 springs_per_side: (1, 1),
                 sides: 2,
+                kind,
+                anchor_x: (0.0, 0.0),
+                cable_max: 0.0,
+                independent_geometry: false,
             },
             rod: RodLimits {
                 height_limit: 1e6,
@@ -275,6 +297,7 @@ struct DesignFile {
     catalog_written: Option<(Location, String)>,
     platform: Platform,
     poses: PoseRange,
+    mechanism: MechanismKind,
     compensator: Option<CompensatorSpec>,
     search: Option<SearchSpec>,
     moves: Vec<Move>,
@@ -373,7 +396,9 @@ fn resolve(path: &Path, file: DesignFile, o: &Overrides) -> Result<Study, Error>
             "sweep needs a [search] table (the bounds of l1, l_s, the spring count and the rod)",
         )
         .into()),
-        (None, CatalogNeed::IfPart) => SearchSpec::unused(file.platform.link.length),
+        (None, CatalogNeed::IfPart) => {
+            SearchSpec::unused(file.platform.link.length, file.mechanism)
+        }
     };
     if let (None, Some(p), Some((loc, written))) =
         (&o.catalog, &file.catalog, &file.catalog_written)
@@ -412,6 +437,9 @@ fn resolve(path: &Path, file: DesignFile, o: &Overrides) -> Result<Study, Error>
         (CatalogNeed::IfPart, Some(p)) if needs_part => catalog::load_with(&p, true, &materials)?,
         (CatalogNeed::IfPart, _) => Catalog::default(),
     };
+    if o.catalog_need == CatalogNeed::Always {
+        check_direct_fits(path, &search_spec, &catalog)?;
+    }
     let compensator = file
         .compensator
         .as_ref()
@@ -462,6 +490,38 @@ fn resolve(path: &Path, file: DesignFile, o: &Overrides) -> Result<Study, Error>
     })
 }
 
+/// A direct spring spans A and B, so its free length plus the slack margin must fit within the
+/// longest |AB| the bounds allow, l1_max + max |OA| (a cable only lengthens the path). When no
+/// part of the catalog does, the bounds are what is wrong.
+fn check_direct_fits(path: &Path, s: &SearchSpec, catalog: &Catalog) -> Result<(), Error> {
+    let b = &s.bounds;
+    if b.kind != MechanismKind::Direct || catalog.parts.is_empty() {
+        return Ok(());
+    }
+    let reach = b.l_s.1.hypot(b.anchor_x.0.abs().max(b.anchor_x.1.abs()));
+    let longest = b.l1.1 + reach;
+    let shortest = catalog
+        .parts
+        .iter()
+        .map(|p| p.rating.free_length)
+        .fold(f64::INFINITY, f64::min);
+    if shortest + s.rod.slack_margin > longest {
+        return Err(InputError::new(
+            path,
+            "search.l_s_max_m",
+            format!(
+                "no spring of the catalog fits the direct mechanism: the longest anchor-to-\
+                 attachment distance the bounds allow is {longest:.3} m (l1_max_m + the farthest \
+                 anchor), the shortest free length is {shortest:.3} m (plus the slack margin \
+                 {} m); raise search.l_s_max_m or search.l1_max_m, or use shorter springs",
+                s.rod.slack_margin
+            ),
+        )
+        .into());
+    }
+    Ok(())
+}
+
 /// The fixed compensator with its stiffness known: an ideal spring, or catalog springs.
 fn resolve_compensator(
     path: &Path,
@@ -473,6 +533,7 @@ fn resolve_compensator(
             stiffness: *k,
             l1: c.l1,
             l_s: c.l_s,
+            anchor_x: c.anchor_x,
             pre_extension: c.pre_extension,
         })),
         StiffnessSpec::Part {
@@ -502,11 +563,19 @@ fn resolve_compensator(
                 })?;
             Ok(FixedCompensator {
                 compensator: Compensator::Real(Mechanism {
+                    kind: c.kind,
                     rating: part.rating,
                     count: *count,
                     l1: c.l1,
                     l_s: c.l_s,
-                    pre_extension: c.pre_extension,
+                    anchor_x: c.anchor_x,
+                    pre_extension: match c.kind {
+                        MechanismKind::RopeOverGuide => c.pre_extension,
+                        // (M3): e = F_i/k_i − L0 − cable.
+                        MechanismKind::Direct => {
+                            part.rating.tension_offset() - part.rating.free_length - c.cable
+                        }
+                    },
                 }),
                 label: format!(
                     "{} {} ×{}/side ×{} sides",
@@ -585,15 +654,16 @@ fn validate(src: &TomlSource, raw: RawDesign) -> Result<DesignFile, InputError> 
         }
     }
     let poses = validate_poses(src, &c, &raw.poses)?;
+    let kind = validate_mechanism(src, raw.mechanism.as_ref())?;
     let compensator = raw
         .compensator
         .as_ref()
-        .map(|r| validate_compensator(src, &c, r, &link, &poses))
+        .map(|r| validate_compensator(src, &c, r, &link, &poses, kind))
         .transpose()?;
     let search = raw
         .search
         .as_ref()
-        .map(|r| validate_search(src, &c, r, &link))
+        .map(|r| validate_search(src, &c, r, &link, &poses, kind))
         .transpose()?;
     let moves = raw
         .moves
@@ -634,7 +704,24 @@ fn validate(src: &TomlSource, raw: RawDesign) -> Result<DesignFile, InputError> 
 
     let tolerances = validate_tolerances(&c, raw.tolerances.as_ref())?;
     let adjustment = validate_adjustment(src, &c, raw.adjustment.as_ref())?;
-    let warnings = unusual_values(src, &raw, &link, &payloads);
+    let mut warnings = unusual_values(src, &raw, &link, &payloads);
+    if let (MechanismKind::Direct, Some(r)) = (kind, raw.search.as_ref()) {
+        for (key, v) in [
+            ("search.rod_height_limit_m", &r.rod_height_limit_m),
+            ("search.hardware_allowance_m", &r.hardware_allowance_m),
+        ] {
+            if let Some(v) = v {
+                warnings.push(Warning {
+                    file: src.path.clone(),
+                    key: key.into(),
+                    line: Some(src.line_of(v.span().start)),
+                    message: "ignored: the direct mechanism has no rod (the spring spans the \
+                              anchor and the attachment)"
+                        .into(),
+                });
+            }
+        }
+    }
     Ok(DesignFile {
         name,
         description: raw.description.unwrap_or_default(),
@@ -650,6 +737,7 @@ fn validate(src: &TomlSource, raw: RawDesign) -> Result<DesignFile, InputError> 
             gravity,
         },
         poses,
+        mechanism: kind,
         compensator,
         search,
         moves,
@@ -660,6 +748,29 @@ fn validate(src: &TomlSource, raw: RawDesign) -> Result<DesignFile, InputError> 
         adjustment,
         warnings,
     })
+}
+
+/// `[mechanism] kind`: "rope_over_guide" (the default) or "direct".
+fn validate_mechanism(
+    src: &TomlSource,
+    r: Option<&RawMechanism>,
+) -> Result<MechanismKind, InputError> {
+    let Some(k) = r.and_then(|r| r.kind.as_ref()) else {
+        return Ok(MechanismKind::RopeOverGuide);
+    };
+    let kinds = ["rope_over_guide", "direct"];
+    match k.get_ref().as_str() {
+        "rope_over_guide" => Ok(MechanismKind::RopeOverGuide),
+        "direct" => Ok(MechanismKind::Direct),
+        other => Err(src.error_at(
+            "mechanism.kind",
+            k,
+            format!(
+                "must be \"rope_over_guide\" or \"direct\" (got \"{other}\"){}",
+                did_you_mean(other, &kinds)
+            ),
+        )),
+    }
 }
 
 /// `[tolerances]`: each a ± band; percentages below 100, positions below 50 mm.
@@ -1094,6 +1205,7 @@ fn validate_compensator(
     r: &RawCompensator,
     link: &Link,
     poses: &PoseRange,
+    kind: MechanismKind,
 ) -> Result<CompensatorSpec, InputError> {
     let length = link.length;
     let l1 = length_in_range(c, "compensator.l1_m", &r.l1_m)?;
@@ -1117,21 +1229,61 @@ fn validate_compensator(
             ),
         ));
     }
+    let anchor_x = match &r.anchor_x_m {
+        Some(x) => {
+            let x = c.finite("compensator.anchor_x_m", x)?;
+            if x.abs() > length {
+                return Err(src.error_at(
+                    "compensator.anchor_x_m",
+                    r.anchor_x_m.as_ref().expect("given"),
+                    format!(
+                        "the anchor {x} m off the vertical is farther than the link is long \
+                         ({length} m): a unit mistake (millimetres?)"
+                    ),
+                ));
+            }
+            x
+        }
+        None => 0.0,
+    };
+    let is_part = r.part_number.is_some();
+    let cable = match (&r.cable_m, kind) {
+        (Some(v), MechanismKind::Direct) if is_part => {
+            c.in_range("compensator.cable_m", v, 0.0, length)?
+        }
+        (Some(v), _) => {
+            return Err(src.error_at(
+                "compensator.cable_m",
+                v,
+                "goes with catalog springs of `[mechanism] kind = \"direct\"` (their cable sets \
+                 the pre-extension)",
+            ))
+        }
+        (None, _) => 0.0,
+    };
+    if let (Some(v), MechanismKind::Direct, true) = (&r.pre_extension_m, kind, is_part) {
+        return Err(src.error_at(
+            "compensator.pre_extension_m",
+            v,
+            "a direct catalog spring's pre-extension is set by the part, e = F_i/k − free length \
+             − cable: give compensator.cable_m (0 without a cable) instead",
+        ));
+    }
     let pre_extension = match &r.pre_extension_m {
         Some(e) => c.finite("compensator.pre_extension_m", e)?,
         None => 0.0,
     };
     // The spring force is K (d + e) along the rope: d + e < 0 would push (MODEL.md, the real
-    // mechanism). d is smallest where sin θ is largest; the sag is neglected here.
+    // mechanism). The sag is neglected here.
     let grid = poses.grid();
+    let crit = crate::search::objective::rope_critical_poses(l_s, anchor_x, grid.start, grid.end);
     let (theta_min, d_min) = grid
         .iter()
+        .chain(crit)
         .map(|th| {
             (
                 th,
-                (l1 * l1 + l_s * l_s - 2.0 * l1 * l_s * th.sin())
-                    .max(0.0)
-                    .sqrt(),
+                crate::search::objective::rope_rigid(l1, l_s, anchor_x, th),
             )
         })
         .min_by(|a, b| a.1.total_cmp(&b.1))
@@ -1204,9 +1356,12 @@ fn validate_compensator(
     };
     Ok(CompensatorSpec {
         stiffness,
+        kind,
         l1,
         l_s,
+        anchor_x,
         pre_extension,
+        cable,
     })
 }
 
@@ -1215,6 +1370,8 @@ fn validate_search(
     c: &Checker,
     r: &RawSearch,
     link: &Link,
+    poses: &PoseRange,
+    kind: MechanismKind,
 ) -> Result<SearchSpec, InputError> {
     let length = link.length;
     let l1 = (
@@ -1288,20 +1445,55 @@ fn validate_search(
     if sides > 8 {
         return Err(src.error_at("search.sides", &r.sides, "must be ≤ 8"));
     }
-    let rod_height_limit = length_in_range(c, "search.rod_height_limit_m", &r.rod_height_limit_m)?;
-    let hardware_allowance =
-        c.non_negative("search.hardware_allowance_m", &r.hardware_allowance_m)?;
-    if rod_height_limit <= l_s.0 + hardware_allowance {
-        return Err(src.error_at(
-            "search.rod_height_limit_m",
-            &r.rod_height_limit_m,
-            format!(
-                "the rod ({rod_height_limit} m) does not reach above the lowest rope guide plus the \
-                 hardware allowance ({} m): no room for a spring",
-                l_s.0 + hardware_allowance
-            ),
-        ));
-    }
+    let (rod_height_limit, hardware_allowance) = match kind {
+        MechanismKind::RopeOverGuide => {
+            let missing = |key: &str| {
+                src.error(
+                    key,
+                    "missing: the rope_over_guide mechanism needs the rod (set it, or `[mechanism] \
+                     kind = \"direct\"` for springs spanning anchor and attachment)",
+                )
+            };
+            let h = r
+                .rod_height_limit_m
+                .as_ref()
+                .ok_or_else(|| missing("search.rod_height_limit_m"))?;
+            let w = r
+                .hardware_allowance_m
+                .as_ref()
+                .ok_or_else(|| missing("search.hardware_allowance_m"))?;
+            let rod_height_limit = length_in_range(c, "search.rod_height_limit_m", h)?;
+            let hardware_allowance = c.non_negative("search.hardware_allowance_m", w)?;
+            if rod_height_limit <= l_s.0 + hardware_allowance {
+                return Err(src.error_at(
+                    "search.rod_height_limit_m",
+                    h,
+                    format!(
+                        "the rod ({rod_height_limit} m) does not reach above the lowest rope guide \
+                         plus the hardware allowance ({} m): no room for a spring",
+                        l_s.0 + hardware_allowance
+                    ),
+                ));
+            }
+            (rod_height_limit, hardware_allowance)
+        }
+        // Accepted and ignored (a warning says so): no rod.
+        MechanismKind::Direct => (f64::INFINITY, 0.0),
+    };
+    let anchor_x = validate_anchor_x(src, c, r, link, poses, kind, l_s)?;
+    let cable_max = match (&r.cable_max_m, kind) {
+        (Some(v), MechanismKind::Direct) => c.in_range("search.cable_max_m", v, 0.0, length)?,
+        (Some(v), MechanismKind::RopeOverGuide) => {
+            return Err(src.error_at(
+                "search.cable_max_m",
+                v,
+                "goes with `[mechanism] kind = \"direct\"`: the rope over the guide is cut to \
+                 length anyway",
+            ))
+        }
+        (None, _) => 0.0,
+    };
+    let independent_geometry = r.independent_geometry.as_ref().is_some_and(|v| *v.get_ref());
     let slack_margin = match &r.slack_margin_m {
         Some(v) => c.non_negative("search.slack_margin_m", v)?,
         None => 0.005,
@@ -1379,6 +1571,10 @@ fn validate_search(
             l_s,
             springs_per_side: per_side,
             sides,
+            kind,
+            anchor_x,
+            cable_max,
+            independent_geometry,
         },
         rod: RodLimits {
             height_limit: rod_height_limit,
@@ -1401,6 +1597,103 @@ fn validate_search(
             .map(|v| c.in_range("search.min_fatigue_safety_factor", v, 0.0, 100.0))
             .transpose()?,
     })
+}
+
+/// `search.anchor_x_min_m`, `anchor_x_max_m` (default 0): a range, within a link length of the
+/// axis; for the direct kind no anchor in the bounds may lie where the link sweeps.
+fn validate_anchor_x(
+    src: &TomlSource,
+    c: &Checker,
+    r: &RawSearch,
+    link: &Link,
+    poses: &PoseRange,
+    kind: MechanismKind,
+    l_s: (f64, f64),
+) -> Result<(f64, f64), InputError> {
+    let length = link.length;
+    let mut x = [0.0, 0.0];
+    for (i, (key, v)) in [
+        ("search.anchor_x_min_m", &r.anchor_x_min_m),
+        ("search.anchor_x_max_m", &r.anchor_x_max_m),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        if let Some(v) = v {
+            x[i] = c.finite(key, v)?;
+            if x[i].abs() > length {
+                return Err(src.error_at(
+                    key,
+                    v,
+                    format!(
+                        "an anchor {} m off the vertical is farther than the link is long \
+                         ({length} m): a unit mistake (millimetres?)",
+                        x[i]
+                    ),
+                ));
+            }
+        }
+    }
+    if x[1] < x[0] {
+        let msg = "the anchor-offset range is empty: anchor_x_max_m < anchor_x_min_m";
+        return Err(match &r.anchor_x_max_m {
+            Some(v) => src.error_at("search.anchor_x_max_m", v, msg),
+            None => src.error("search.anchor_x_max_m", msg),
+        });
+    }
+    if kind == MechanismKind::Direct {
+        if let Some((ax, ay)) = anchor_on_link_path(link.length, poses, l_s, (x[0], x[1])) {
+            let key = if r.anchor_x_min_m.is_some() || r.anchor_x_max_m.is_some() {
+                "search.anchor_x_min_m"
+            } else {
+                "search.l_s_min_m"
+            };
+            let msg = format!(
+                "the anchor bounds let A sit at ({ax:.3}, {ay:.3}) m, where the link sweeps \
+                 (radius {length} m, θm {}° to {}°): the link would hit the anchor; move the \
+                 anchor range (search.anchor_x_min_m/max_m, l_s_min_m/max_m) out of the pose range",
+                poses.from_deg, poses.to_deg
+            );
+            let at = r.anchor_x_min_m.as_ref().or(r.anchor_x_max_m.as_ref());
+            return Err(match (key, at) {
+                ("search.anchor_x_min_m", Some(v)) => src.error_at(key, v, msg),
+                _ => src.error_at("search.l_s_min_m", &r.l_s_min_m, msg),
+            });
+        }
+    }
+    Ok((x[0], x[1]))
+}
+
+/// A point of the anchor box (x_A × l_s) inside the sector the link sweeps over the pose range
+/// (radius the link's length), if any: sampled along the box's edges and diagonals.
+fn anchor_on_link_path(
+    length: f64,
+    poses: &PoseRange,
+    l_s: (f64, f64),
+    x: (f64, f64),
+) -> Option<(f64, f64)> {
+    use std::f64::consts::TAU;
+    let (from, to) = (poses.from_deg.to_radians(), poses.to_deg.to_radians());
+    let on_path = |(px, py): (f64, f64)| {
+        let r = px.hypot(py);
+        if r > length || r == 0.0 {
+            return false;
+        }
+        let a = py.atan2(px);
+        let k = ((from - a) / TAU).ceil();
+        a + k * TAU <= to
+    };
+    let n = 64;
+    (0..=n)
+        .flat_map(|i| {
+            let t = i as f64 / n as f64;
+            let xi = x.0 + t * (x.1 - x.0);
+            (0..=n).map(move |j| {
+                let u = j as f64 / n as f64;
+                (xi, l_s.0 + u * (l_s.1 - l_s.0))
+            })
+        })
+        .find(|&p| on_path(p))
 }
 
 fn validate_move(

@@ -111,11 +111,22 @@ pub fn ranked_compensator(
             "must be ≥ 1".into(),
         ));
     }
+    if row.mechanism != study.bounds.kind {
+        return Err(bad(
+            &format!("designs[{i}].mechanism"),
+            format!(
+                "\"{}\", but this design file's mechanism is \"{}\": was the sweep run with another design file?",
+                row.mechanism, study.bounds.kind
+            ),
+        ));
+    }
     let mechanism = Mechanism {
+        kind: row.mechanism,
         rating: part.rating,
         count,
         l1: row.l1_m,
         l_s: row.l_s_m,
+        anchor_x: row.anchor_x_m,
         pre_extension: row.pre_extension_m,
     };
     let k_cat = mechanism.stiffness();

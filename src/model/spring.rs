@@ -4,11 +4,21 @@
 //! K = n k_i and the pre-extension e = c + F_i/k_i; e = 0 is the ideal zero-free-length spring
 //! of eq (5).
 
-/// d = |AB| = √(l1² + l_s² − 2 l1 l_s sin θ) for B at angle θ (MODEL.md, real mechanism), given
-/// sin θ.
+/// d = |AB| = √(l1² + l_s² − 2 l1 l_s sin θ) for B at angle θ and the anchor A straight above
+/// the motor axis (MODEL.md, real mechanism), given sin θ.
 #[inline]
 pub fn rope_length(l1: f64, l_s: f64, sin_theta: f64) -> f64 {
     (l1 * l1 + l_s * l_s - 2.0 * l1 * l_s * sin_theta)
+        .max(0.0)
+        .sqrt()
+}
+
+/// d = |AB| with A at (x_A, l_s) (MODEL.md, "The anchor offset", (M1)):
+/// d² = l1² + l_s² + x_A² − 2 l1 (l_s sin θ + x_A cos θ), given sin θ and cos θ.
+#[inline]
+pub fn anchor_distance(l1: f64, l_s: f64, anchor_x: f64, sin_theta: f64, cos_theta: f64) -> f64 {
+    (l1 * l1 + l_s * l_s + anchor_x * anchor_x
+        - 2.0 * l1 * (l_s * sin_theta + anchor_x * cos_theta))
         .max(0.0)
         .sqrt()
 }
@@ -20,8 +30,11 @@ pub struct Spring {
     pub stiffness: f64,
     /// l1 (m): attachment point B on the link, from the motor axis.
     pub l1: f64,
-    /// l_s (m): height of the rope guide A above the motor axis.
+    /// l_s (m): height of the rope guide (or anchor) A above the motor axis.
     pub l_s: f64,
+    /// x_A (m): A's horizontal offset from the vertical through the motor axis, positive
+    /// towards θ = 0° (MODEL.md, "The anchor offset"); 0 for the paper's mechanism.
+    pub anchor_x: f64,
     /// e (m): pre-extension beyond the zero-free-length setting.
     pub pre_extension: f64,
 }
@@ -33,6 +46,7 @@ impl Spring {
             stiffness: 0.0,
             l1,
             l_s: 0.0,
+            anchor_x: 0.0,
             pre_extension: 0.0,
         }
     }
@@ -40,13 +54,15 @@ impl Spring {
     /// d = |AB| with B at chord angle θa (MODEL.md, real mechanism).
     #[inline]
     pub fn length_ab(&self, theta_a: f64) -> f64 {
-        rope_length(self.l1, self.l_s, theta_a.sin())
+        let (s, c) = theta_a.sin_cos();
+        anchor_distance(self.l1, self.l_s, self.anchor_x, s, c)
     }
 
     /// F_eff and ∂F_eff/∂θa at (θm, θa).
     ///
-    /// F_eff = K (1 + e/d) (λ l sin(θm − θa) + l_s cos θm): eq (5) times the real mechanism's
-    /// factor (d + e)/d, which is exactly 1 for e = 0.
+    /// F_eff = K (1 + e/d) (λ l sin(θm − θa) + l_s cos θm − x_A sin θm): eq (5) times the real
+    /// mechanism's factor (d + e)/d, which is exactly 1 for e = 0, with the anchor offset's
+    /// term (MODEL.md, (M2)).
     #[inline]
     pub fn effective_force(&self, theta_m: f64, theta_a: f64) -> (f64, f64) {
         let (s_m, c_m) = theta_m.sin_cos();
@@ -63,13 +79,13 @@ impl Spring {
         // sin(θm − θa), cos(θm − θa) from one sin_cos of θa.
         let s_ma = sin_m * c_a - cos_m * s_a;
         let c_ma = cos_m * c_a + sin_m * s_a;
-        let arm = self.l1 * s_ma + self.l_s * cos_m;
+        let arm = self.l1 * s_ma + self.l_s * cos_m - self.anchor_x * sin_m;
         let d_arm = -self.l1 * c_ma;
         if self.pre_extension == 0.0 {
             return (self.stiffness * arm, self.stiffness * d_arm);
         }
-        let d = rope_length(self.l1, self.l_s, s_a);
-        let dd = -self.l1 * self.l_s * c_a / d;
+        let d = anchor_distance(self.l1, self.l_s, self.anchor_x, s_a, c_a);
+        let dd = -self.l1 * (self.l_s * c_a - self.anchor_x * s_a) / d;
         let factor = 1.0 + self.pre_extension / d;
         let d_factor = -self.pre_extension * dd / (d * d);
         (
@@ -78,16 +94,19 @@ impl Spring {
         )
     }
 
-    /// Eq (5) as printed (zero-free-length spring), for the estimator (12) and for tests.
+    /// Eq (5) as printed (zero-free-length spring), for the estimator (12) and for tests; with
+    /// the anchor offset's term of (M2).
     pub fn paper_force(&self, theta_m: f64, theta_a: f64) -> f64 {
-        self.stiffness * (self.l1 * (theta_m - theta_a).sin() + self.l_s * theta_m.cos())
+        self.stiffness
+            * (self.l1 * (theta_m - theta_a).sin() + self.l_s * theta_m.cos()
+                - self.anchor_x * theta_m.sin())
     }
 
     /// F_eff from the geometry itself: the tension along B→A projected on (−sin θm, cos θm).
     /// Slower than [`Spring::effective_force`]; it is the independent check of it.
     pub fn effective_force_from_geometry(&self, theta_m: f64, theta_a: f64) -> f64 {
         let b = [self.l1 * theta_a.cos(), self.l1 * theta_a.sin()];
-        let a = [0.0, self.l_s];
+        let a = [self.anchor_x, self.l_s];
         let ba = [a[0] - b[0], a[1] - b[1]];
         let d = ba[0].hypot(ba[1]);
         let tension = self.stiffness * (d + self.pre_extension);

@@ -2,6 +2,7 @@
 //! and the input of its drawing (`assembly.svg`, `assembly.png`).
 
 use crate::assembly::{BuildSheet, ASSEMBLY_POSE_DEG};
+use crate::mechanism::MechanismKind;
 use crate::plots::AssemblyDrawing;
 
 /// The to-scale drawing of a build sheet.
@@ -15,7 +16,7 @@ pub fn drawing(b: &BuildSheet) -> AssemblyDrawing {
         link_length_m: b.link_length_m,
         l1_m: m.l1,
         guide_height_m: m.l_s,
-        rod_height_m: b.support_height_m,
+        rod_height_m: b.support_height_m.unwrap_or(f64::NAN),
         hardware_allowance_m: b.hardware_allowance_m,
         spring_free_length_m: m.rating.free_length,
         spring_outer_diameter_m: b.part.outer_diameter,
@@ -32,6 +33,9 @@ fn mm(x: f64) -> String {
 
 /// The build sheet as Markdown.
 pub fn markdown(b: &BuildSheet) -> String {
+    if b.mechanism.kind == MechanismKind::Direct {
+        return direct_markdown(b);
+    }
     let m = &b.mechanism;
     let r = &m.rating;
     let part = &b.part;
@@ -96,7 +100,7 @@ pub fn markdown(b: &BuildSheet) -> String {
     );
     s += &format!(
         "- Spring support on the rod (H): {} (rod limit {}; what the nominal build and every tuned corner need)\n",
-        mm(b.support_height_m),
+        mm(b.support_height_m.unwrap_or(f64::NAN)),
         mm(b.rod_height_limit_m)
     );
     s += &format!(
@@ -105,7 +109,7 @@ pub fn markdown(b: &BuildSheet) -> String {
     );
     s += &format!(
         "\nRope length: {:.0} mm\n\n(from the spring's lower hook down the rod to the guide, then to B; link held at θm = {ASSEMBLY_POSE_DEG}°, turnbuckle at its set point)\n\n",
-        b.rope_length_m * 1e3
+        b.rope_length_m.unwrap_or(f64::NAN) * 1e3
     );
     s += &format!(
         "- Turnbuckle set point: the middle of its travel, ±{} left each way (the tolerance corners need {} to {})\n",
@@ -123,7 +127,24 @@ pub fn markdown(b: &BuildSheet) -> String {
     } else {
         s += "- Guide: fixed\n";
     }
+    s += &spring_lengths(b);
     s += &format!(
+        "## Tuning at assembly\n\n\
+         1. Mount the guide at l_s, the support at H, the springs and the rope cut to the length above, turnbuckle and guide slot at their middles.\n\
+         2. Fit the {} kg payload. Hold the link at rest at three poses or more, at least 20° apart (e.g. 120°, 180°, 240°), approaching each from both sides and averaging (static friction).\n\
+         3. At each pose measure the coupling torque: with the strain gauge at the base, or from the motor current at rest, Γ = K_m n_r i_m, friction averaged out.\n\
+         4. Write them to a CSV `theta_m_deg,payload_kg,coupling_torque_nm` and run `gravcomp tune DESIGN --measured FILE` (with `--rank K` for a ranked design).\n\
+         5. Turn the turnbuckle by the `rope_change_mm` it reports (positive lengthens the rope: less spring extension) and move the guide by `guide_change_mm` (positive raises it).\n\
+         6. Measure again; repeat once if the residual is above the prediction.\n\n\
+         Delivered springs can also be tested before assembly (force at two lengths each, `spring,length_m,force_n`) and the tuning predicted with `--spring-test FILE`.\n",
+        b.tuned_payload_kg
+    );
+    s
+}
+
+/// The spring's length at the sheet's poses, one Markdown bullet.
+fn spring_lengths(b: &BuildSheet) -> String {
+    let mut s = format!(
         "- Spring length (hooks included, {} kg payload):",
         b.tuned_payload_kg
     );
@@ -141,15 +162,85 @@ pub fn markdown(b: &BuildSheet) -> String {
     }
     s.pop();
     s += "\n\n";
+    s
+}
+
+/// The build sheet of a direct mechanism: each spring hooks onto B and hangs from its anchor A
+/// (through its cable, if any); an eye bolt at A is the adjustment.
+fn direct_markdown(b: &BuildSheet) -> String {
+    let m = &b.mechanism;
+    let r = &m.rating;
+    let part = &b.part;
+    let a = &b.adjustment;
+    let mut s = format!("# Build sheet: {}\n\n", b.design);
+    s += &format!(
+        "{} {} ×{} per side on {} side(s), each spanning its anchor A and the attachment B \
+         directly (no rope, no guide). As designed the worst residual is {:.3} N·m",
+        part.vendor, part.part_number, m.count.per_side, m.count.sides, b.nominal_residual_nm
+    );
+    match b.tuned {
+        Some((t, robust)) => {
+            s += &format!(
+                "; built from stock springs and tuned as below, at most {t:.3} N·m over the \
+                 tolerance corners{}.\n\n",
+                if robust {
+                    ""
+                } else {
+                    " that can be tuned (some corners cannot: see the tune report)"
+                }
+            )
+        }
+        None => s += ".\n\n",
+    }
+    s += "## Bill of materials\n\n| item | vendor | part | qty | rate | initial tension | free length | price |\n|---|---|---|---|---|---|---|---|\n";
+    s += &format!(
+        "| extension spring | {} | {} | {} | {:.1} N/m | {:.2} N | {:.1} mm | {} |\n",
+        part.vendor,
+        part.part_number,
+        b.quantity,
+        r.rate,
+        r.initial_tension,
+        r.free_length * 1e3,
+        match &part.price {
+            Some(pr) => {
+                let packages = b.quantity.div_ceil(pr.quantity as usize);
+                format!(
+                    "{pr} × {packages} = USD {:.2} (dated {}: check it before ordering)",
+                    packages as f64 * pr.usd_per_package,
+                    pr.date
+                )
+            }
+            None => "not in the catalog".into(),
+        },
+    );
+    s += &format!(
+        "| anchor eye bolt (±{} travel along the spring){} | | | {} | | | | |\n\n",
+        mm(a.rope_range_m),
+        if b.cable_m > 0.0 {
+            format!(", cable {} hook to anchor", mm(b.cable_m))
+        } else {
+            String::new()
+        },
+        b.quantity
+    );
+    s += "## Dimensions\n\nx is horizontal, positive towards θm = 0°; heights are above the motor axis.\n\n";
+    s += &format!(
+        "- Anchor A: x = {}, height {}\n- Attachment distance along the link (l1): {}\n- Cable between the spring's hook and A: {}\n",
+        mm(m.anchor_x),
+        mm(m.l_s),
+        mm(m.l1),
+        mm(b.cable_m)
+    );
+    s += &spring_lengths(b);
+    s += "The assembly drawing covers the rope-over-guide mechanism only; none is drawn here.\n\n";
     s += &format!(
         "## Tuning at assembly\n\n\
-         1. Mount the guide at l_s, the support at H, the springs and the rope cut to the length above, turnbuckle and guide slot at their middles.\n\
-         2. Fit the {} kg payload. Hold the link at rest at three poses or more, at least 20° apart (e.g. 120°, 180°, 240°), approaching each from both sides and averaging (static friction).\n\
-         3. At each pose measure the coupling torque: with the strain gauge at the base, or from the motor current at rest, Γ = K_m n_r i_m, friction averaged out.\n\
-         4. Write them to a CSV `theta_m_deg,payload_kg,coupling_torque_nm` and run `gravcomp tune DESIGN --measured FILE` (with `--rank K` for a ranked design).\n\
-         5. Turn the turnbuckle by the `rope_change_mm` it reports (positive lengthens the rope: less spring extension) and move the guide by `guide_change_mm` (positive raises it).\n\
-         6. Measure again; repeat once if the residual is above the prediction.\n\n\
-         Delivered springs can also be tested before assembly (force at two lengths each, `spring,length_m,force_n`) and the tuning predicted with `--spring-test FILE`.\n",
+         1. Mount the anchors at A, the eye bolts at the middle of their travel, and hook the springs (and cables) between A and B.\n\
+         2. Fit the {} kg payload. Hold the link at rest at three poses or more, at least 20° apart, approaching each from both sides and averaging (static friction).\n\
+         3. At each pose measure the coupling torque (strain gauge at the base, or the motor current at rest, Γ = K_m n_r i_m).\n\
+         4. Write them to a CSV `theta_m_deg,payload_kg,coupling_torque_nm` and run `gravcomp tune DESIGN --measured FILE`.\n\
+         5. Turn each eye bolt by the `rope_change_mm` it reports (positive lets the eye bolt out, lengthening the cable side: less spring extension).\n\
+         6. Measure again; repeat once if the residual is above the prediction.\n",
         b.tuned_payload_kg
     );
     s

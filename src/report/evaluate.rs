@@ -136,10 +136,12 @@ fn ratings_block(e: &Evaluation) -> String {
                 "  force up to {:.2} N, {:.1} % of the rated {} N\n",
                 u.force_max_n, u.load_used_percent, r.max_load_n
             ));
-            s.push_str(&format!(
-                "  rod height needed {:.3} m of the {} m limit\n",
-                u.rod_height_m, r.rod_height_limit_m
-            ));
+            if let Some(h) = u.rod_height_m {
+                s.push_str(&format!(
+                    "  rod height needed {h:.3} m of the {} m limit\n",
+                    r.rod_height_limit_m
+                ));
+            }
         }
         None => s.push_str("ideal spring: no rating to check\n"),
     }

@@ -10,6 +10,7 @@ use super::evaluate::{add_candidate, residual_plot};
 use super::tuning::RetuneRow;
 use super::{csv_number, to_json};
 use crate::error::Error;
+use crate::mechanism::MechanismKind;
 use crate::platform::LinkMasses;
 use crate::plots::{GoodmanPlot, GoodmanPoint};
 use crate::plots::{Rendered, ResidualPlot, TradeoffPlot, TradeoffPoint};
@@ -42,10 +43,20 @@ pub struct DesignRow {
     pub sides: usize,
     /// K, all springs together (N/m).
     pub stiffness_total_n_per_m: f64,
+    /// Rope over a guide, or the spring spanning anchor and attachment.
+    #[serde(default)]
+    pub mechanism: MechanismKind,
     /// l1 (m).
     pub l1_m: f64,
     /// l_s (m).
     pub l_s_m: f64,
+    /// x_A: the anchor's offset from the vertical through the motor axis, positive towards
+    /// θm = 0° (m).
+    #[serde(default)]
+    pub anchor_x_m: f64,
+    /// The cable in series with a direct spring (m); 0 for the rope kind.
+    #[serde(default)]
+    pub cable_m: f64,
     /// e (m).
     pub pre_extension_m: f64,
     /// c = e − F_i/k_i: the spring's extension is |AB| + c (m).
@@ -62,8 +73,9 @@ pub struct DesignRow {
     pub extension_used_percent: f64,
     /// Largest force as a share of the rated load (%).
     pub load_used_percent: f64,
-    /// Rod height needed (m).
-    pub rod_height_m: f64,
+    /// Rod height needed (m); absent for the direct kind, which has no rod.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rod_height_m: Option<f64>,
     /// Extension of each spring beyond its free length at θm = 180° (tuned payload): what the
     /// fitter sets at assembly (m).
     pub extension_at_180deg_m: f64,
@@ -144,8 +156,11 @@ impl DesignRow {
             springs_per_side: m.count.per_side,
             sides: m.count.sides,
             stiffness_total_n_per_m: m.stiffness(),
+            mechanism: m.kind,
             l1_m: m.l1,
             l_s_m: m.l_s,
+            anchor_x_m: m.anchor_x,
+            cable_m: m.cable(),
             pre_extension_m: m.pre_extension,
             rope_offset_m: m.rope_offset(),
             objective_nm: a.objective_nm,
@@ -627,7 +642,7 @@ const COLUMNS: &[Column] = &[
         name: "rod",
         unit: "(m)",
         width: 5,
-        cell: |d| format!("{:.3}", d.rod_height_m),
+        cell: |d| d.rod_height_m.map_or("-".into(), |h| format!("{h:.3}")),
         ideal: dash,
     },
     Column {
@@ -1231,11 +1246,26 @@ pub fn markdown(study: &Study, f: &RankedFile, plot_files: &[(&str, String)]) ->
             Objective::Rms => "RMS of weighted",
         }
     );
-    s += &format!(
-        "- Search: l1 {}–{} m, l_s {}–{} m, {}–{} springs per side × {} sides, rod ≤ {} m above the motor axis (allowance {} m), slack margin {} m\n\n",
-        b.l1.0, b.l1.1, b.l_s.0, b.l_s.1, b.springs_per_side.0, b.springs_per_side.1, b.sides,
-        rod.height_limit, rod.hardware_allowance, rod.slack_margin
-    );
+    match b.kind {
+        MechanismKind::RopeOverGuide => s += &format!(
+            "- Search: l1 {}–{} m, l_s {}–{} m{}, {}–{} springs per side × {} sides, rod ≤ {} m above the motor axis (allowance {} m), slack margin {} m\n\n",
+            b.l1.0, b.l1.1, b.l_s.0, b.l_s.1,
+            if b.anchor_x == (0.0, 0.0) {
+                String::new()
+            } else {
+                format!(", guide x {}–{} m", b.anchor_x.0, b.anchor_x.1)
+            },
+            b.springs_per_side.0, b.springs_per_side.1, b.sides, rod.height_limit,
+            rod.hardware_allowance, rod.slack_margin
+        ),
+        MechanismKind::Direct => s += &format!(
+            "- Mechanism: direct (each spring spans its anchor A and the attachment B; no rope, no rod)\n- Search: l1 {}–{} m, anchor height l_s {}–{} m, anchor x {}–{} m, cable 0–{} m, {}–{} springs per side × {} sides{}, slack margin {} m\n\n",
+            b.l1.0, b.l1.1, b.l_s.0, b.l_s.1, b.anchor_x.0, b.anchor_x.1, b.cable_max,
+            b.springs_per_side.0, b.springs_per_side.1, b.sides,
+            if b.independent_geometry { ", each spring its own anchor and cable" } else { "" },
+            rod.slack_margin
+        ),
+    }
     s += &format!(
         "## Ranked designs\n\n{} candidates (parts × spring counts), {} feasible.\n\n",
         f.candidates, f.feasible
@@ -1244,7 +1274,7 @@ pub fn markdown(study: &Study, f: &RankedFile, plot_files: &[(&str, String)]) ->
     s += "|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for d in &f.designs {
         s += &format!(
-            "| {}{} | {} | {} | {} | {:.1} | {:.3} | {:.3} | {:.1} | {:.4} | {:.0} | {:.2} | {:.1} | {:.1} | {:.3} | {:.1} |\n",
+            "| {}{} | {} | {} | {} | {:.1} | {:.3} | {:.3} | {:.1} | {:.4} | {:.0} | {:.2} | {:.1} | {:.1} | {} | {:.1} |\n",
             d.rank,
             if d.outside_identified_model { " *" } else { "" },
             d.vendor,
@@ -1259,7 +1289,7 @@ pub fn markdown(study: &Study, f: &RankedFile, plot_files: &[(&str, String)]) ->
             d.reduction_at_180deg_percent,
             d.extension_used_percent,
             d.load_used_percent,
-            d.rod_height_m,
+            d.rod_height_m.map_or("-".into(), |h| format!("{h:.3}")),
             d.extension_at_180deg_m * 1e3,
         );
     }

@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use serde::Deserialize;
 
-use super::objective::Objective;
+use super::objective::{rope_critical_poses, Objective};
 use crate::mechanism::{Limit, Mechanism, RodLimits, Usage};
 use crate::model::{Arm, NoConvergence, Spring};
 use crate::platform::{Platform, PoseGrid};
@@ -68,6 +68,16 @@ pub fn assess(
     let (mut rope_lo, mut rope_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut reduction = f64::NAN;
     let mut rope_at_180 = f64::NAN;
+    // The limits hold over the continuous range: |AB| is extreme where θ + φ ≡ 90° or 270°
+    // (MODEL.md, (M1)), between grid poses when the anchor is offset.
+    let between: Vec<f64> =
+        rope_critical_poses(spring.l_s, spring.anchor_x, grid.start, grid.end)
+            .into_iter()
+            .filter(|th| {
+                let k = ((th - grid.start) / grid.step).round();
+                (grid.theta(k.max(0.0) as usize) - th).abs() > 1e-9
+            })
+            .collect();
     for p in &platform.payloads {
         let arm = Arm::new(&platform.link, platform.gravity, p.mass, spring);
         let (mut pw, mut pw_theta) = (-1.0f64, grid.start);
@@ -86,6 +96,11 @@ pub fn assess(
             rope_lo = rope_lo.min(d);
             rope_hi = rope_hi.max(d);
         })?;
+        for &th in &between {
+            let d = spring.length_ab(arm.solve_static(th, None)?.theta_a);
+            rope_lo = rope_lo.min(d);
+            rope_hi = rope_hi.max(d);
+        }
         if p.weight > 0.0 && pw > worst {
             worst = pw;
             worst_theta = pw_theta;

@@ -6,8 +6,8 @@
 use argmin::core::{CostFunction, Error as ArgminError};
 
 use crate::catalog::SpringPart;
-use crate::mechanism::{Limit, Mechanism, SpringCount, SpringRating};
-use crate::model::spring::rope_length;
+use crate::mechanism::{Limit, Mechanism, MechanismKind, SpringCount, SpringRating};
+use crate::model::spring::anchor_distance;
 use crate::model::{Arm, Spring};
 
 use super::assess::{assess, check_springs};
@@ -65,8 +65,9 @@ impl Exploration {
 /// bending moment at B is Γa = b_g cos θt (eq (B), static), the tip and attachment chords follow
 /// from (8) and (7) with the residual Γcoup itself neglected there (it is what the search drives
 /// to zero), θt = θm + c8 (λ − 2) Γa and θa = θm − c7 Γa (θt iterated to its fixed point), and
-/// F_eff = K (1 + e/d(θa)) (l1 sin(θm − θa) + l_s cos θm), affine in e. With EI → ∞ it is the
-/// rigid-arm residual cos θ [l g (m + m_lg1) − K l1 l_s − K e l1 l_s/d].
+/// F_eff = K (1 + e/d(θa)) (l1 sin(θm − θa) + l_s cos θm − x_A sin θm), affine in e. With
+/// EI → ∞ and x_A = 0 it is the rigid-arm residual cos θ [l g (m + m_lg1) − K l1 l_s −
+/// K e l1 l_s/d].
 #[derive(Debug, Clone, Copy)]
 pub struct ConvexStage<'c, 'a> {
     /// The sweep's shared data.
@@ -98,8 +99,10 @@ pub struct Term {
     a_g_cos_t: f64,
     a_f: f64,
     cos_m: f64,
+    sin_m: f64,
     sin_ma: f64,
     sin_a: f64,
+    cos_a: f64,
     /// θm, θa, |sin θt| and the arm's coefficients for β.
     theta_m: f64,
     theta_a: f64,
@@ -118,15 +121,14 @@ impl ConvexStage<'_, '_> {
         )
     }
 
-    /// The convex stage at (l1, l_s), with `terms` = `self.terms(l1)`.
+    /// The convex stage at (l1, l_s, x_A), with `terms` = `self.terms(l1)`.
     pub fn solve(
         &self,
-        l1: f64,
-        l_s: f64,
+        at: (f64, f64, f64),
         terms: &[Term],
         rows: &mut Vec<(f64, f64)>,
     ) -> ConvexPoint {
-        let w = window_at(self.ctx, &self.rating, l1, l_s, (0.0, 0.0));
+        let w = window_at(self.ctx, &self.rating, at, (0.0, 0.0));
         if !w.is_open() {
             return ConvexPoint {
                 pre_extension: f64::NAN,
@@ -135,7 +137,7 @@ impl ConvexStage<'_, '_> {
                 binding: w.binding,
             };
         }
-        fill_rows(terms, l1, l_s, self.stiffness, rows);
+        fill_rows(terms, at, self.stiffness, rows);
         let (e, value) = minimise_1d(self.ctx.problem.config.objective, rows, w.lo, w.hi);
         ConvexPoint {
             pre_extension: e,
@@ -145,19 +147,20 @@ impl ConvexStage<'_, '_> {
         }
     }
 
-    /// The convex stage at (l1, l_s).
-    pub fn at(&self, l1: f64, l_s: f64) -> ConvexPoint {
-        self.solve(l1, l_s, &self.terms(l1), &mut Vec::new())
+    /// The convex stage at (l1, l_s, x_A).
+    pub fn at(&self, at: (f64, f64, f64)) -> ConvexPoint {
+        self.solve(at, &self.terms(at.0), &mut Vec::new())
     }
 
     /// β at (l1, l_s, e): the largest, over the rows, of how much the Γcoup left out of (7)
     /// and (8) moves Γcoup back per unit of Γcoup: through θt, (8), a_g |sin θt| c8 |λ² − 3λ|;
     /// through θa, (7), a_f |∂F_eff/∂θa| 2 c7.
-    pub fn beta(&self, l1: f64, l_s: f64, e: f64) -> f64 {
+    pub fn beta(&self, (l1, l_s, anchor_x): (f64, f64, f64), e: f64) -> f64 {
         let spring = Spring {
             stiffness: self.stiffness,
             l1,
             l_s,
+            anchor_x,
             pre_extension: e,
         };
         self.terms(l1)
@@ -196,8 +199,10 @@ pub fn terms_on(
                 a_g_cos_t: arm.a_g * tt.cos(),
                 a_f: arm.a_f,
                 cos_m: th.cos(),
+                sin_m: th.sin(),
                 sin_ma: (th - ta).sin(),
                 sin_a: ta.sin(),
+                cos_a: ta.cos(),
                 theta_m: th,
                 theta_a: ta,
                 beta_t: arm.a_g * tt.sin().abs() * arm.c8 * (lam * lam - 3.0 * lam).abs(),
@@ -208,13 +213,18 @@ pub fn terms_on(
     out
 }
 
-/// The affine residual rows r_k(e) = a_k + b_k e of the convex stage at (l1, l_s) with total
-/// stiffness `k`, from `terms` = [`terms_on`] at l1.
-pub fn fill_rows(terms: &[Term], l1: f64, l_s: f64, k: f64, rows: &mut Vec<(f64, f64)>) {
+/// The affine residual rows r_k(e) = a_k + b_k e of the convex stage at (l1, l_s, x_A) with
+/// total stiffness `k`, from `terms` = [`terms_on`] at l1 (F_eff of MODEL.md (M2)).
+pub fn fill_rows(
+    terms: &[Term],
+    (l1, l_s, anchor_x): (f64, f64, f64),
+    k: f64,
+    rows: &mut Vec<(f64, f64)>,
+) {
     rows.clear();
     rows.extend(terms.iter().map(|t| {
-        let lever = l1 * t.sin_ma + l_s * t.cos_m;
-        let d = rope_length(l1, l_s, t.sin_a);
+        let lever = l1 * t.sin_ma + l_s * t.cos_m - anchor_x * t.sin_m;
+        let d = anchor_distance(l1, l_s, anchor_x, t.sin_a, t.cos_a);
         let f = t.a_f * k * lever;
         (t.w * (t.a_g_cos_t - f), -t.w * f / d)
     }));
@@ -303,8 +313,12 @@ impl CostFunction for ConvexStage<'_, '_> {
         let b = self.ctx.problem.bounds;
         let l1 = p[0].clamp(b.l1.0, b.l1.1);
         let l_s = p[1].clamp(b.l_s.0, b.l_s.1);
-        let penalty = PENALTY * ((p[0] - l1).abs() + (p[1] - l_s).abs());
-        let c = self.at(l1, l_s);
+        let x = p.get(2).map_or(b.anchor_x.0, |x| x.clamp(b.anchor_x.0, b.anchor_x.1));
+        let mut penalty = PENALTY * ((p[0] - l1).abs() + (p[1] - l_s).abs());
+        if let Some(px) = p.get(2) {
+            penalty += PENALTY * (px - x).abs();
+        }
+        let c = self.at((l1, l_s, x));
         Ok(if c.value.is_finite() {
             c.value + penalty
         } else {
@@ -328,10 +342,11 @@ pub fn lower_bound(value: f64, beta: f64, safety: f64) -> f64 {
     (value / (1.0 + safety * beta) - 1e-9).max(0.0)
 }
 
-/// The global scan: the convex stage on an n × n grid of (l1, l_s) over the bounds (both ends
-/// included, so the thin strips along l1 = l1_min and l_s = l_s_min where the usable extension
-/// binds are sampled), the best distinct points (the best of each side of l1 = l_s among
-/// them: the mirror basins), each polished by Nelder–Mead on the convex stage.
+/// The global scan: the convex stage on an n × n grid of (l1, l_s) over the bounds (× the
+/// anchor offsets when x_A is searched; both ends included, so the thin strips along
+/// l1 = l1_min and l_s = l_s_min where the usable extension binds are sampled), the best
+/// distinct points (the best of each side of l1 = l_s among them: the mirror basins), each
+/// polished by Nelder–Mead on the convex stage.
 pub fn explore(
     ctx: &SearchContext,
     rating: &SpringRating,
@@ -347,17 +362,24 @@ pub fn explore(
     };
     let l1s: Vec<f64> = linspace(b.l1.0, b.l1.1, n).collect();
     let lss: Vec<f64> = linspace(b.l_s.0, b.l_s.1, n).collect();
+    let xs: Vec<f64> = if b.anchor_x_free() {
+        linspace(b.anchor_x.0, b.anchor_x.1, config.scan_anchor_points.max(2)).collect()
+    } else {
+        vec![b.anchor_x.0]
+    };
     let mut open = Vec::new();
     let mut widest: Option<(f64, Limit)> = None;
     let mut rows = Vec::new();
     for (i, &l1) in l1s.iter().enumerate() {
         let terms = stage.terms(l1);
         for (j, &l_s) in lss.iter().enumerate() {
-            let c = stage.solve(l1, l_s, &terms, &mut rows);
-            if c.value.is_finite() {
-                open.push((c.value, i, j, c));
-            } else if widest.is_none_or(|(w, _)| c.width > w) {
-                widest = Some((c.width, c.binding));
+            for (k, &x) in xs.iter().enumerate() {
+                let c = stage.solve((l1, l_s, x), &terms, &mut rows);
+                if c.value.is_finite() {
+                    open.push((c.value, [i, j, k], c));
+                } else if widest.is_none_or(|(w, _)| c.width > w) {
+                    widest = Some((c.width, c.binding));
+                }
             }
         }
     }
@@ -366,60 +388,41 @@ pub fn explore(
             widest.map_or(Limit::OverExtension, |w| w.1),
         ));
     }
-    open.sort_by(|x, y| x.0.total_cmp(&y.0).then((x.1, x.2).cmp(&(y.1, y.2))));
+    open.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
     // Distinct basins: at least two grid cells apart; then the best of each mirror side.
-    let mut picked: Vec<(usize, usize, ConvexPoint)> = Vec::new();
-    for &(_, i, j, c) in &open {
+    let apart = |a: [usize; 3], b: [usize; 3]| (0..3).any(|d| a[d].abs_diff(b[d]) >= 2);
+    let mut picked: Vec<([usize; 3], ConvexPoint)> = Vec::new();
+    for &(_, at, c) in &open {
         if picked.len() >= config.basins {
             break;
         }
-        if picked
-            .iter()
-            .all(|&(pi, pj, _)| pi.abs_diff(i).max(pj.abs_diff(j)) >= 2)
-        {
-            picked.push((i, j, c));
+        if picked.iter().all(|&(p, _)| apart(p, at)) {
+            picked.push((at, c));
         }
     }
     for side in [true, false] {
-        let on_side = |i: usize, j: usize| (l1s[i] <= lss[j]) == side;
-        if !picked.iter().any(|&(i, j, _)| on_side(i, j)) {
-            if let Some(&(_, i, j, c)) = open.iter().find(|o| on_side(o.1, o.2)) {
-                picked.push((i, j, c));
+        let on_side = |at: [usize; 3]| (l1s[at[0]] <= lss[at[1]]) == side;
+        if !picked.iter().any(|&(at, _)| on_side(at)) {
+            if let Some(&(_, at, c)) = open.iter().find(|o| on_side(o.1)) {
+                picked.push((at, c));
             }
         }
     }
+    let point = |at: [usize; 3]| (l1s[at[0]], lss[at[1]], xs[at[2]]);
     let mut basins: Vec<Basin> = picked
         .into_iter()
-        .map(|(i, j, c)| {
-            let c0 = c;
-            let (l1, l_s) = (l1s[i], lss[j]);
-            let mut best = (l1, l_s, c);
-            let step = config.refine_step_m;
-            let start = simplex(&[l1, l_s], &[step, step], &[b.l1.1, b.l_s.1]);
-            let run = Run {
-                tolerance: config.proxy_tolerance_nm,
-                max_iterations: config.proxy_iterations,
-            };
-            if let Some((p, v)) = minimise(stage, start, run) {
-                if v < c.value {
-                    let (l1, l_s) = (p[0].clamp(b.l1.0, b.l1.1), p[1].clamp(b.l_s.0, b.l_s.1));
-                    let c2 = stage.at(l1, l_s);
-                    if c2.value <= c.value {
-                        best = (l1, l_s, c2);
-                    }
-                }
-            }
-            let (l1, l_s, c) = best;
+        .map(|(at, c0)| {
+            let p0 = point(at);
+            let (q, c) = polish_on_stage(&stage, p0, c0);
             // The bound covers the basin: β at its scanned point and at its polished point.
-            let beta = stage.beta(l1, l_s, c.pre_extension).max(stage.beta(
-                l1s[i],
-                lss[j],
-                c0.pre_extension,
-            ));
+            let beta = stage
+                .beta(q, c.pre_extension)
+                .max(stage.beta(p0, c0.pre_extension));
             Basin {
                 geometry: Geometry {
-                    l1,
-                    l_s,
+                    l1: q.0,
+                    l_s: q.1,
+                    anchor_x: q.2,
                     pre_extension: c.pre_extension,
                 },
                 value: c.value,
@@ -429,6 +432,42 @@ pub fn explore(
         .collect();
     basins.sort_by(|x, y| x.value.total_cmp(&y.value));
     Ok(Exploration { stiffness, basins })
+}
+
+/// Nelder–Mead on the convex stage from a scanned point `p0` (value `c0`) over (l1, l_s) and,
+/// when it is searched, x_A; the better of the two.
+fn polish_on_stage(
+    stage: &ConvexStage,
+    p0: (f64, f64, f64),
+    c0: ConvexPoint,
+) -> ((f64, f64, f64), ConvexPoint) {
+    let config = stage.ctx.problem.config;
+    let b = stage.ctx.problem.bounds;
+    let (start, upper) = if b.anchor_x_free() {
+        (vec![p0.0, p0.1, p0.2], vec![b.l1.1, b.l_s.1, b.anchor_x.1])
+    } else {
+        (vec![p0.0, p0.1], vec![b.l1.1, b.l_s.1])
+    };
+    let steps = vec![config.refine_step_m; start.len()];
+    let run = Run {
+        tolerance: config.proxy_tolerance_nm,
+        max_iterations: config.proxy_iterations,
+    };
+    if let Some((p, v)) = minimise(*stage, simplex(&start, &steps, &upper), run) {
+        if v < c0.value {
+            let q = (
+                p[0].clamp(b.l1.0, b.l1.1),
+                p[1].clamp(b.l_s.0, b.l_s.1),
+                p.get(2)
+                    .map_or(b.anchor_x.0, |x| x.clamp(b.anchor_x.0, b.anchor_x.1)),
+            );
+            let c = stage.at(q);
+            if c.value <= c0.value {
+                return (q, c);
+            }
+        }
+    }
+    (p0, c0)
 }
 
 /// How a candidate ended.
@@ -512,17 +551,29 @@ pub fn finish(
     let problem = ctx.problem;
     let rod = &problem.rod;
     let rating = part.rating;
+    let kind = problem.bounds.kind;
     let mut mechanism = Mechanism {
+        kind,
         rating,
         count,
         l1: geometry.l1,
         l_s: geometry.l_s,
+        anchor_x: geometry.anchor_x,
         pre_extension: geometry.pre_extension,
     };
-    let upper = rating
-        .max_extension
-        .min(rating.usable_extension())
-        .min(rod.height_limit - rod.hardware_allowance - mechanism.l_s - rating.free_length);
+    let mut upper = rating.max_extension.min(rating.usable_extension());
+    if kind == MechanismKind::RopeOverGuide {
+        upper = upper
+            .min(rod.height_limit - rod.hardware_allowance - mechanism.l_s - rating.free_length);
+    }
+    // e of a direct spring must stay buildable with a cable in [0, cable_max].
+    let e_range = match kind {
+        MechanismKind::RopeOverGuide => (f64::NEG_INFINITY, f64::INFINITY),
+        MechanismKind::Direct => {
+            let e0 = rating.tension_offset() - rating.free_length;
+            (e0 - problem.bounds.cable_max, e0)
+        }
+    };
     for _ in 0..4 {
         let a = assess(
             problem.platform,
@@ -557,12 +608,11 @@ pub fn finish(
             return Err(PruneReason::Violates(first));
         }
         let eps = (0.25 * (room - raise)).min(1e-9);
-        mechanism.pre_extension += if raise > 0.0 { raise + eps } else { room - eps };
+        let e = mechanism.pre_extension + if raise > 0.0 { raise + eps } else { room - eps };
+        if !(e_range.0..=e_range.1).contains(&e) {
+            return Err(PruneReason::Violates(first));
+        }
+        mechanism.pre_extension = e;
     }
     Err(PruneReason::NoConvergence)
-}
-
-/// |AB| for a rigid link at θ.
-pub fn rope_rigid(l1: f64, l_s: f64, theta: f64) -> f64 {
-    rope_length(l1, l_s, theta.sin())
 }

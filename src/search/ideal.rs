@@ -6,11 +6,10 @@
 use argmin::core::{CostFunction, Error as ArgminError};
 
 use super::assess::{assess, Assessment};
-use super::candidate::rope_rigid;
 use super::context::{linspace, SearchContext};
 use super::convex::Residuals;
 use super::nelder_mead::{minimise, simplex, Run};
-use super::objective::{rigid_rope_range, Geometry};
+use super::objective::{rigid_rope_range, rope_rigid, Geometry};
 
 /// The ideal continuous design.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +27,8 @@ struct Problem<'c, 'a> {
     ctx: &'c SearchContext<'a>,
     /// The grid minimised on: the coarse one, then the scoring one for the last run.
     evaluator: &'c super::objective::Evaluator<'a>,
+    /// x_A (m), fixed: the best seed's, so the reference is never worse than it.
+    anchor_x: f64,
 }
 
 impl Problem<'_, '_> {
@@ -38,7 +39,7 @@ impl Problem<'_, '_> {
         let k = (p[0] * 1e3).max(1.0);
         let l1 = p[1].clamp(b.l1.0, b.l1.1);
         let l_s = p[2].clamp(b.l_s.0, b.l_s.1);
-        let (rope_lo, _) = rigid_rope_range(l1, l_s, &self.ctx.coarse.grid);
+        let (rope_lo, _) = rigid_rope_range(l1, l_s, self.anchor_x, &self.ctx.coarse.grid);
         let e_min = problem.rod.slack_margin - rope_lo;
         let e = p[3].max(e_min);
         let penalty = 1e3
@@ -51,6 +52,7 @@ impl Problem<'_, '_> {
             Geometry {
                 l1,
                 l_s,
+                anchor_x: self.anchor_x,
                 pre_extension: e,
             },
             penalty,
@@ -72,7 +74,7 @@ impl CostFunction for Problem<'_, '_> {
 }
 
 /// Best rigid LP over a geometry grid: variables (K, K e, t).
-fn convex_start(ctx: &SearchContext) -> Option<(f64, Geometry)> {
+fn convex_start(ctx: &SearchContext, anchor_x: f64) -> Option<(f64, Geometry)> {
     let problem = ctx.problem;
     let (b, config) = (problem.bounds, problem.config);
     let payloads = &ctx.coarse.payloads;
@@ -85,13 +87,15 @@ fn convex_start(ctx: &SearchContext) -> Option<(f64, Geometry)> {
             for p in payloads {
                 let g = ctx.gravity_moment(p.mass);
                 for th in ctx.lp_grid.iter() {
-                    let c = p.weight * th.cos();
-                    let d = rope_rigid(l1, l_s, th);
-                    res.push(&[-c * l1 * l_s, -c * l1 * l_s / d], c * g);
+                    // Rigid (A) with (M2): Γ = cos θ l g (m + m_lg1) − l1 K (1 + e/d) (l_s cos θ − x_A sin θ).
+                    let w = p.weight;
+                    let lever = l1 * (l_s * th.cos() - anchor_x * th.sin());
+                    let d = rope_rigid(l1, l_s, anchor_x, th);
+                    res.push(&[-w * lever, -w * lever / d], w * th.cos() * g);
                 }
             }
             let mut prog = res.program(config.objective);
-            let (rope_lo, _) = rigid_rope_range(l1, l_s, &ctx.lp_grid);
+            let (rope_lo, _) = rigid_rope_range(l1, l_s, anchor_x, &ctx.lp_grid);
             prog.le(&[-1.0, 0.0, 0.0], -1.0); // K ≥ 1 N/m
             prog.le(&[margin - rope_lo, -1.0, 0.0], 0.0); // K e ≥ K (margin − d_min): never slack
             let Ok(z) = prog.solve(config.convex_max_iterations) else {
@@ -102,6 +106,7 @@ fn convex_start(ctx: &SearchContext) -> Option<(f64, Geometry)> {
                 let geometry = Geometry {
                     l1,
                     l_s,
+                    anchor_x,
                     pre_extension: z[1] / z[0],
                 };
                 best = Some((value, z[0], geometry));
@@ -115,11 +120,18 @@ fn convex_start(ctx: &SearchContext) -> Option<(f64, Geometry)> {
 /// extra starting points, e.g. the best catalog designs: each is admissible here too (no initial
 /// tension only loosens the slack limit), so the reference is never worse than them.
 pub fn ideal_design(ctx: &SearchContext, seeds: &[(f64, Geometry)]) -> Option<IdealDesign> {
+    let b = ctx.problem.bounds;
+    let anchor_x = seeds
+        .first()
+        .map_or(0.0f64.clamp(b.anchor_x.0, b.anchor_x.1), |s| s.1.anchor_x);
     let problem = Problem {
         ctx,
         evaluator: &ctx.coarse,
+        anchor_x,
     };
-    let starts = convex_start(ctx).into_iter().chain(seeds.iter().copied());
+    let starts = convex_start(ctx, anchor_x)
+        .into_iter()
+        .chain(seeds.iter().copied());
     let mut best: Option<(Vec<f64>, f64)> = None;
     for (k0, g0) in starts {
         let mut p = vec![k0 / 1e3, g0.l1, g0.l_s, g0.pre_extension];
@@ -142,6 +154,7 @@ pub fn ideal_design(ctx: &SearchContext, seeds: &[(f64, Geometry)]) -> Option<Id
     let full = Problem {
         ctx,
         evaluator: &ctx.full,
+        anchor_x,
     };
     let full_cost = |q: &Vec<f64>| full.cost(q).unwrap_or(f64::INFINITY);
     // From the coarse optimum and from the best seed on the scoring grid, each polished there.

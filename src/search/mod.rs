@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::catalog::{Catalog, SpringPart};
 use crate::materials::MaterialTable;
-use crate::mechanism::{Limit, Mechanism, RodLimits, SpringCount, Usage};
+use crate::mechanism::{Limit, Mechanism, MechanismKind, RodLimits, SpringCount, Usage};
 use crate::platform::{Platform, PoseGrid};
 use crate::spring_life::{self, SpringBody, SpringStress, StrengthLimits};
 use objective::Evaluator;
@@ -52,9 +52,22 @@ pub struct SearchBounds {
     pub springs_per_side: (usize, usize),
     /// Sides of the arm with springs.
     pub sides: usize,
+    /// Rope over a guide, or springs spanning anchor and attachment directly.
+    pub kind: MechanismKind,
+    /// Range of the anchor's horizontal offset x_A (m); (0, 0) keeps A above the motor axis.
+    pub anchor_x: (f64, f64),
+    /// Longest cable in series with a direct spring (m); 0 for none (and for the rope kind).
+    pub cable_max: f64,
+    /// Each spring of a side gets its own anchor and cable (`search.independent_geometry`).
+    pub independent_geometry: bool,
 }
 
 impl SearchBounds {
+    /// Is the anchor's offset searched?
+    pub fn anchor_x_free(&self) -> bool {
+        self.anchor_x.1 > self.anchor_x.0
+    }
+
     /// The spring counts the bounds allow.
     pub fn counts(&self) -> impl Iterator<Item = SpringCount> + '_ {
         (self.springs_per_side.0..=self.springs_per_side.1).map(|per_side| SpringCount {
@@ -92,6 +105,9 @@ pub struct SearchConfig {
     pub coarse_step_deg: f64,
     /// Points per axis of the global scan's (l1, l_s) grid, bounds included. Default 13.
     pub scan_points: usize,
+    /// Points of the global scan across the anchor-offset range when x_A is searched, bounds
+    /// included. Default 5.
+    pub scan_anchor_points: usize,
     /// Distinct basins of the scan polished per candidate (plus the best of the other mirror
     /// side of l1 = l_s when none of them is there). Default 2.
     pub basins: usize,
@@ -158,6 +174,7 @@ impl Default for SearchConfig {
             refine_step_deg: 5.0,
             coarse_step_deg: 10.0,
             scan_points: 13,
+            scan_anchor_points: 5,
             basins: 2,
             proxy_iterations: 60,
             proxy_tolerance_nm: 1e-7,
@@ -696,12 +713,7 @@ pub fn sweep(
         .take(problem.config.ideal_seeds)
         .map(|d| {
             let m = &d.mechanism;
-            let g = Geometry {
-                l1: m.l1,
-                l_s: m.l_s,
-                pre_extension: m.pre_extension,
-            };
-            (m.stiffness(), g)
+            (m.stiffness(), tuned::geometry_of(m))
         })
         .collect();
     Ok(SweepResult {

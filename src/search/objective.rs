@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::spring::rope_length;
+use crate::model::spring::anchor_distance;
 use crate::model::{Arm, NoConvergence, Spring};
 use crate::platform::{Platform, PoseGrid};
 
@@ -27,13 +27,16 @@ pub struct WeightedPayload {
     pub weight: f64,
 }
 
-/// The search variables: where the spring attaches and how far it is pre-extended.
+/// The search variables: where the spring attaches, where its anchor sits and how far it is
+/// pre-extended.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Geometry {
     /// l1 (m).
     pub l1: f64,
     /// l_s (m).
     pub l_s: f64,
+    /// x_A (m).
+    pub anchor_x: f64,
     /// e (m).
     pub pre_extension: f64,
 }
@@ -45,6 +48,7 @@ impl Geometry {
             stiffness,
             l1: self.l1,
             l_s: self.l_s,
+            anchor_x: self.anchor_x,
             pre_extension: self.pre_extension,
         }
     }
@@ -130,11 +134,40 @@ impl<'a> Evaluator<'a> {
     }
 }
 
-/// |AB| range over a pose range for a rigid link (θa = θm): d² = l1² + l_s² − 2 l1 l_s sin θ,
-/// so the extremes sit where sin θ is largest and smallest on the range.
-pub fn rigid_rope_range(l1: f64, l_s: f64, grid: &PoseGrid) -> (f64, f64) {
-    let (lo, hi) = sin_range(grid.start, grid.end);
-    (rope_length(l1, l_s, hi), rope_length(l1, l_s, lo))
+/// |AB| range over the whole continuous pose range of `grid` for a rigid link (θa = θm), A at
+/// (x_A, l_s): d² = l1² + R² − 2 l1 R sin(θ + φ) with R = √(l_s² + x_A²), φ = atan2(x_A, l_s)
+/// (MODEL.md, (M1)), so the extremes sit where sin(θ + φ) is largest and smallest on the range,
+/// between grid poses or not.
+pub fn rigid_rope_range(l1: f64, l_s: f64, anchor_x: f64, grid: &PoseGrid) -> (f64, f64) {
+    let phi = anchor_x.atan2(l_s);
+    let r = l_s.hypot(anchor_x);
+    let (lo, hi) = sin_range(grid.start + phi, grid.end + phi);
+    let d = |s: f64| (l1 * l1 + r * r - 2.0 * l1 * r * s).max(0.0).sqrt();
+    (d(hi), d(lo))
+}
+
+/// The poses of [start, end] where the rigid |AB| is extreme (θ + φ ≡ 90° or 270°), which the
+/// grid may miss (MODEL.md, (M1)).
+pub fn rope_critical_poses(l_s: f64, anchor_x: f64, start: f64, end: f64) -> Vec<f64> {
+    use std::f64::consts::{FRAC_PI_2, TAU};
+    let phi = anchor_x.atan2(l_s);
+    let mut out = Vec::new();
+    for phase in [FRAC_PI_2, 3.0 * FRAC_PI_2] {
+        let target = phase - phi;
+        let k = ((start - target) / TAU).ceil();
+        let mut th = target + k * TAU;
+        while th <= end {
+            out.push(th);
+            th += TAU;
+        }
+    }
+    out
+}
+
+/// |AB| for a rigid link at θ with A at (x_A, l_s).
+pub fn rope_rigid(l1: f64, l_s: f64, anchor_x: f64, theta: f64) -> f64 {
+    let (s, c) = theta.sin_cos();
+    anchor_distance(l1, l_s, anchor_x, s, c)
 }
 
 /// min and max of sin θ over [a, b] (rad, a ≤ b).
@@ -159,6 +192,32 @@ pub fn sin_range(a: f64, b: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rope_range_with_an_anchor_offset_matches_a_dense_scan() {
+        // A offset sideways: the extremes of |AB| fall between the 10° poses.
+        let (l1, l_s, x) = (0.2, 0.15, 0.07);
+        let grid = PoseGrid::from_degrees(100.0, 260.0, 10.0);
+        let (lo, hi) = rigid_rope_range(l1, l_s, x, &grid);
+        let n = 200_000;
+        let (mut dlo, mut dhi) = (f64::INFINITY, 0.0f64);
+        for i in 0..=n {
+            let th = grid.start + (grid.end - grid.start) * i as f64 / n as f64;
+            let d = rope_rigid(l1, l_s, x, th);
+            dlo = dlo.min(d);
+            dhi = dhi.max(d);
+        }
+        assert!((lo - dlo).abs() < 1e-9 && (hi - dhi).abs() < 1e-9, "{lo} {dlo} {hi} {dhi}");
+        // The grid alone misses the shortest |AB| by more than a millimetre here.
+        let grid_lo = grid
+            .iter()
+            .map(|th| rope_rigid(l1, l_s, x, th))
+            .fold(f64::INFINITY, f64::min);
+        assert!(grid_lo - lo > 1e-4, "{grid_lo} {lo}");
+        let crit = rope_critical_poses(l_s, x, grid.start, grid.end);
+        assert_eq!(crit.len(), 1);
+        assert!((rope_rigid(l1, l_s, x, crit[0]) - lo).abs() < 1e-12);
+    }
 
     #[test]
     fn sin_range_finds_interior_extremes() {

@@ -4,7 +4,7 @@
 
 use argmin::core::{CostFunction, Error as ArgminError};
 
-use crate::mechanism::SpringRating;
+use crate::mechanism::{MechanismKind, SpringRating};
 
 use super::context::SearchContext;
 use super::nelder_mead::{minimise, simplex, Run};
@@ -25,17 +25,22 @@ pub struct Refinement {
     pub value: f64,
 }
 
-/// The pre-extension window at (l1, l_s) over the rigid rope range of the whole continuous pose
-/// range, with `room` kept at both ends (m).
+/// The pre-extension window at (l1, l_s, x_A) over the rigid rope range of the whole continuous
+/// pose range, with `room` kept at both ends (m); for the direct kind, only the e its cable
+/// range can build.
 pub fn window_at(
     ctx: &SearchContext,
     rating: &SpringRating,
-    l1: f64,
-    l_s: f64,
+    (l1, l_s, anchor_x): (f64, f64, f64),
     room: (f64, f64),
 ) -> PreExtensionWindow {
-    let rope = rigid_rope_range(l1, l_s, &ctx.problem.poses);
-    PreExtensionWindow::new(rating, &ctx.problem.rod, l_s, rope, room)
+    let b = ctx.problem.bounds;
+    let rope = rigid_rope_range(l1, l_s, anchor_x, &ctx.problem.poses);
+    let w = PreExtensionWindow::new(rating, &ctx.problem.rod, b.kind, l_s, rope, room);
+    match b.kind {
+        MechanismKind::RopeOverGuide => w,
+        MechanismKind::Direct => w.with_cable(rating, b.cable_max),
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -48,9 +53,10 @@ struct Problem<'c, 'a> {
     evaluator: &'c Evaluator<'a>,
 }
 
-/// Nelder–Mead parameters [l1, l_s, s] → the geometry inside the bounds, e the fraction s of
-/// the pre-extension window that keeps `rating`'s limits (with `room`), and the penalty for
-/// having had to clamp; `None` when no pre-extension is admissible there.
+/// Nelder–Mead parameters [l1, l_s, s] (or [l1, l_s, x_A, s] when the anchor's offset is
+/// searched) → the geometry inside the bounds, e the fraction s of the pre-extension window that
+/// keeps `rating`'s limits (with `room`), and the penalty for having had to clamp; `None` when
+/// no pre-extension is admissible there.
 pub fn decode_geometry(
     ctx: &SearchContext,
     rating: &SpringRating,
@@ -60,15 +66,24 @@ pub fn decode_geometry(
     let b = ctx.problem.bounds;
     let l1 = p[0].clamp(b.l1.0, b.l1.1);
     let l_s = p[1].clamp(b.l_s.0, b.l_s.1);
-    let s = p[2].clamp(0.0, 1.0);
-    let penalty = PENALTY * ((p[0] - l1).abs() + (p[1] - l_s).abs() + (p[2] - s).abs());
-    let w = window_at(ctx, rating, l1, l_s, room);
+    let (anchor_x, sp) = if b.anchor_x_free() {
+        (p[2].clamp(b.anchor_x.0, b.anchor_x.1), p[3])
+    } else {
+        (b.anchor_x.0, p[2])
+    };
+    let s = sp.clamp(0.0, 1.0);
+    let mut penalty = PENALTY * ((p[0] - l1).abs() + (p[1] - l_s).abs() + (sp - s).abs());
+    if b.anchor_x_free() {
+        penalty += PENALTY * (p[2] - anchor_x).abs();
+    }
+    let w = window_at(ctx, rating, (l1, l_s, anchor_x), room);
     if !w.is_open() {
         return (None, penalty + PENALTY * (w.lo - w.hi));
     }
     let geometry = Geometry {
         l1,
         l_s,
+        anchor_x,
         pre_extension: w.lo + s * w.width(),
     };
     (Some(geometry), penalty)
@@ -80,14 +95,34 @@ pub fn encode_geometry(
     rating: &SpringRating,
     room: (f64, f64),
     g: &Geometry,
-) -> [f64; 3] {
-    let w = window_at(ctx, rating, g.l1, g.l_s, room);
+) -> Vec<f64> {
+    let w = window_at(ctx, rating, (g.l1, g.l_s, g.anchor_x), room);
     let s = if w.width() > 0.0 {
         ((g.pre_extension - w.lo) / w.width()).clamp(0.0, 1.0)
     } else {
         0.0
     };
-    [g.l1, g.l_s, s]
+    if ctx.problem.bounds.anchor_x_free() {
+        vec![g.l1, g.l_s, g.anchor_x, s]
+    } else {
+        vec![g.l1, g.l_s, s]
+    }
+}
+
+/// The simplex steps and upper bounds of the polish's parameters (see [`decode_geometry`]).
+pub fn simplex_axes(ctx: &SearchContext, length_step: f64, window_step: f64) -> [Vec<f64>; 2] {
+    let b = ctx.problem.bounds;
+    if b.anchor_x_free() {
+        [
+            vec![length_step, length_step, length_step, window_step],
+            vec![b.l1.1, b.l_s.1, b.anchor_x.1, 1.0],
+        ]
+    } else {
+        [
+            vec![length_step, length_step, window_step],
+            vec![b.l1.1, b.l_s.1, 1.0],
+        ]
+    }
 }
 
 impl Problem<'_, '_> {
@@ -95,7 +130,7 @@ impl Problem<'_, '_> {
         decode_geometry(self.ctx, &self.rating, self.room, p)
     }
 
-    fn encode(&self, g: &Geometry) -> [f64; 3] {
+    fn encode(&self, g: &Geometry) -> Vec<f64> {
         encode_geometry(self.ctx, &self.rating, self.room, g)
     }
 }
@@ -145,7 +180,7 @@ pub fn polish(
         room: how.room,
         evaluator: how.evaluator,
     };
-    let mut p = problem.encode(&start).to_vec();
+    let mut p = problem.encode(&start);
     let mut value = problem.cost(&p).ok()?;
     for &scale in how.scales {
         if let Some((q, cost)) = nelder_mead(&problem, &p, scale, how.iterations) {
@@ -167,10 +202,10 @@ fn nelder_mead(
     iterations: u64,
 ) -> Option<(Vec<f64>, f64)> {
     let c = problem.ctx.problem.config;
-    let b = problem.ctx.problem.bounds;
     let (dl, ds) = (c.refine_step_m * scale, c.refine_window_step * scale);
     // Steps pointing inwards, so the first simplex stays inside the bounds.
-    let start = simplex(p0, &[dl, dl, ds], &[b.l1.1, b.l_s.1, 1.0]);
+    let [steps, upper] = simplex_axes(problem.ctx, dl, ds);
+    let start = simplex(p0, &steps, &upper);
     let run = Run {
         tolerance: c.refine_tolerance_nm,
         max_iterations: iterations,

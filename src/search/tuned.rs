@@ -12,7 +12,7 @@ use super::candidate::finish;
 use super::context::SearchContext;
 use super::nelder_mead::{minimise, simplex, Run};
 use super::objective::Geometry;
-use super::refine::{decode_geometry, encode_geometry, PENALTY};
+use super::refine::{decode_geometry, encode_geometry, simplex_axes, PENALTY};
 use super::tuning::{robustness, Deviation, Tuner};
 use super::RankedDesign;
 use crate::catalog::SpringPart;
@@ -39,6 +39,7 @@ impl TunedCost<'_, '_> {
         let m = g.map(|g| Mechanism {
             l1: g.l1,
             l_s: g.l_s,
+            anchor_x: g.anchor_x,
             pre_extension: g.pre_extension,
             ..*self.base
         });
@@ -46,12 +47,7 @@ impl TunedCost<'_, '_> {
     }
 
     fn encode(&self, m: &Mechanism) -> Vec<f64> {
-        let g = Geometry {
-            l1: m.l1,
-            l_s: m.l_s,
-            pre_extension: m.pre_extension,
-        };
-        encode_geometry(self.ctx, &m.rating, (0.0, 0.0), &g).to_vec()
+        encode_geometry(self.ctx, &m.rating, (0.0, 0.0), &geometry_of(m))
     }
 }
 
@@ -119,29 +115,28 @@ pub fn retune(
         base: &design.mechanism,
     };
     let p0 = cost.encode(&design.mechanism);
-    let b = ctx.problem.bounds;
     let step = config.refine_step_m * config.restart_scale;
-    let start = simplex(
-        &p0,
-        &[step, step, config.refine_window_step],
-        &[b.l1.1, b.l_s.1, 1.0],
-    );
+    let [steps, upper] = simplex_axes(ctx, step, config.refine_window_step);
+    let start = simplex(&p0, &steps, &upper);
     let run = Run {
         tolerance: config.refine_tolerance_nm,
         max_iterations: config.tuned_iterations,
     };
     let moved = minimise(cost, start, run)
         .and_then(|(p, _)| cost.decode(&p).0)
-        .and_then(|m| {
-            let g = Geometry {
-                l1: m.l1,
-                l_s: m.l_s,
-                pre_extension: m.pre_extension,
-            };
-            finish(ctx, part, m.count, g).ok()
-        });
+        .and_then(|m| finish(ctx, part, m.count, geometry_of(&m)).ok());
     let mut d = moved.unwrap_or(design);
     let r = robustness(how.fine, &d.mechanism, &ctx.problem.tolerances);
     d.robustness = Some(r);
     d
+}
+
+/// The search variables of a mechanism.
+pub fn geometry_of(m: &Mechanism) -> Geometry {
+    Geometry {
+        l1: m.l1,
+        l_s: m.l_s,
+        anchor_x: m.anchor_x,
+        pre_extension: m.pre_extension,
+    }
 }

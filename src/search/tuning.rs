@@ -21,7 +21,7 @@ use super::assess::{assess, check_springs};
 use super::candidate::{fill_rows, minimise_1d_to, terms_on, value_1d, Term};
 use super::objective::{rigid_rope_range, Evaluator, Objective, WeightedPayload};
 use super::window::PreExtensionWindow;
-use crate::mechanism::{Mechanism, RodLimits, SpringRating, Usage};
+use crate::mechanism::{Mechanism, MechanismKind, RodLimits, SpringRating, Usage};
 use crate::platform::{Platform, PoseGrid};
 
 /// Tolerances of stock springs and of assembly (design file `[tolerances]`). Each is a ± band
@@ -220,10 +220,16 @@ pub struct Setting {
 
 /// The mechanism as built with deviation `d` and set with rope change `rope_m` and guide raise
 /// `guide_m` (MODEL.md (R3)): c' = c − δL0 − δl_s − Δr − g, l_s' = l_s + δl_s + g,
-/// e' = c' + F_i'/k_i'.
+/// e' = c' + F_i'/k_i'. A direct spring has no rope over the anchor, so moving the anchor does
+/// not change c (MODEL.md (M4)): c' = c − δL0 − Δr, Δr the anchor eye bolt's travel along the
+/// spring.
 pub fn built(m: &Mechanism, d: &Deviation, rope_m: f64, guide_m: f64) -> Mechanism {
     let rating = d.rating(&m.rating);
-    let c = m.rope_offset() - m.rating.free_length * d.free_length - d.l_s - guide_m - rope_m;
+    let over_guide = match m.kind {
+        MechanismKind::RopeOverGuide => d.l_s + guide_m,
+        MechanismKind::Direct => 0.0,
+    };
+    let c = m.rope_offset() - m.rating.free_length * d.free_length - over_guide - rope_m;
     Mechanism {
         rating,
         l1: m.l1 + d.l1,
@@ -360,8 +366,8 @@ impl<'a> Tuner<'a> {
     /// The pre-extension window of a built mechanism (every limit, the rigid rope range of the
     /// whole continuous pose range).
     fn window(&self, b: &Mechanism) -> PreExtensionWindow {
-        let rope = rigid_rope_range(b.l1, b.l_s, &self.poses);
-        PreExtensionWindow::new(&b.rating, &self.rod, b.l_s, rope, (ROOM_M, ROOM_M))
+        let rope = rigid_rope_range(b.l1, b.l_s, b.anchor_x, &self.poses);
+        PreExtensionWindow::new(&b.rating, &self.rod, b.kind, b.l_s, rope, (ROOM_M, ROOM_M))
     }
 
     /// The convex stage's best setting of `m` for each realisation of `devs` (`None`: no
@@ -473,7 +479,7 @@ impl<'a> Tuner<'a> {
                 let guide_m = p.setting.guide as f64 * self.adjustment.guide_step_m;
                 let b = built(m, &devs[j], 0.0, guide_m);
                 let w = self.window(&b);
-                fill_rows(&terms[t].1, b.l1, b.l_s, b.stiffness(), &mut rows);
+                fill_rows(&terms[t].1, (b.l1, b.l_s, b.anchor_x), b.stiffness(), &mut rows);
                 let e0 = b.pre_extension;
                 let free = argmin_1d(self.objective, &rows, e0 - reach, e0 + reach);
                 let outside = (w.lo - free).max(free - w.hi).max(0.0);
@@ -529,7 +535,7 @@ impl<'a> Tuner<'a> {
             return;
         }
         let b0 = &spans[0].0;
-        fill_rows(terms, b0.l1, b0.l_s, b0.stiffness(), rows);
+        fill_rows(terms, (b0.l1, b0.l_s, b0.anchor_x), b0.stiffness(), rows);
         // Convex in e: the argmin over the union of the windows, clamped to a realisation's
         // range, is that range's argmin.
         let e_opt = argmin_1d(self.objective, rows, ulo, uhi);
@@ -678,7 +684,7 @@ impl<'a> Tuner<'a> {
     pub fn proxy_nominal(&self, m: &Mechanism) -> f64 {
         let terms = terms_on(self.platform, &self.payloads, &self.proxy_poses, m.l1);
         let mut rows = Vec::new();
-        fill_rows(&terms, m.l1, m.l_s, m.stiffness(), &mut rows);
+        fill_rows(&terms, (m.l1, m.l_s, m.anchor_x), m.stiffness(), &mut rows);
         value_1d(self.objective, &rows, m.pre_extension)
     }
 

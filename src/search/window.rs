@@ -1,7 +1,7 @@
 //! The window of pre-extensions e that keep the springs within rating for a rope range
 //! (MODEL.md, "The real mechanism": x = d + e − F_i/k_i).
 
-use crate::mechanism::{Limit, RodLimits, SpringRating};
+use crate::mechanism::{Limit, MechanismKind, RodLimits, SpringRating};
 
 /// The range of pre-extensions e that keep the springs within rating for a rope range.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,13 +16,14 @@ pub struct PreExtensionWindow {
 
 impl PreExtensionWindow {
     /// MODEL.md's constraints with x = d + e − F_i/k_i: x ≥ margin at the shortest rope; x within
-    /// the usable extension (which also keeps F ≤ max load) and the rod tall enough at the
-    /// longest. `room` = (below, above) is extra room kept at the shortest and the longest rope
-    /// (m): 0 for the rigid rope range; the deflection's measured excess when a design has to be
-    /// moved back inside its limits.
+    /// the usable extension (which also keeps F ≤ max load) and, for the rope kind, the rod tall
+    /// enough at the longest. `room` = (below, above) is extra room kept at the shortest and the
+    /// longest rope (m): 0 for the rigid rope range; the deflection's measured excess when a
+    /// design has to be moved back inside its limits.
     pub fn new(
         rating: &SpringRating,
         rod: &RodLimits,
+        kind: MechanismKind,
         l_s: f64,
         rope: (f64, f64),
         room: (f64, f64),
@@ -38,7 +39,7 @@ impl PreExtensionWindow {
         } else {
             Limit::OverExtension
         };
-        if ext <= rod_hi {
+        if ext <= rod_hi || kind == MechanismKind::Direct {
             PreExtensionWindow {
                 lo,
                 hi: ext,
@@ -51,6 +52,21 @@ impl PreExtensionWindow {
                 binding: Limit::RodHeight,
             }
         }
+    }
+
+    /// The window of a direct spring with a cable of 0 to `cable_max` m in series: e is
+    /// F_i/k_i − L0 − cable (MODEL.md, (M3)), so only e in [e0 − cable_max, e0] can be built.
+    /// A closed result names the limit that closes it: slack when even no cable leaves the
+    /// spring short of its free length (plus the margin) at the shortest |AB|.
+    pub fn with_cable(self, rating: &SpringRating, cable_max: f64) -> Self {
+        let e0 = rating.tension_offset() - rating.free_length;
+        let (lo, hi) = (self.lo.max(e0 - cable_max), self.hi.min(e0));
+        let binding = if e0 < self.lo {
+            Limit::Slack
+        } else {
+            self.binding
+        };
+        PreExtensionWindow { lo, hi, binding }
     }
 
     /// Does any e fit?

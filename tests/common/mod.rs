@@ -26,6 +26,7 @@ pub fn paper_spring() -> Spring {
         stiffness: 597.8,
         l1: 0.250,
         l_s: 0.297,
+        anchor_x: 0.0,
         pre_extension: 0.0,
     }
 }
