@@ -232,7 +232,15 @@ impl Mechanism {
     pub fn cable(&self) -> f64 {
         match self.kind {
             MechanismKind::RopeOverGuide => 0.0,
-            MechanismKind::Direct => -self.rope_offset() - self.rating.free_length,
+            MechanismKind::Direct => {
+                let c = -self.rope_offset() - self.rating.free_length;
+                // Exactly no cable when e sits at its bound: drop the rounding.
+                if c.abs() < 1e-12 {
+                    0.0
+                } else {
+                    c
+                }
+            }
         }
     }
 

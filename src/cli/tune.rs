@@ -77,9 +77,8 @@ pub(super) fn run(args: &TuneArgs) -> Result<i32, Error> {
     let json = to_json(&output)? + "\n";
     out.write("tune.json", json.as_bytes())?;
     if let Some(sheet) = &report.sheet {
-        if study.output.plots {
-            let drawing = plots::assembly(&build_sheet::drawing(sheet))?;
-            write_plot(&out, plots::names::ASSEMBLY, &drawing)?;
+        if let (true, Some(d)) = (study.output.plots, build_sheet::drawing(sheet)) {
+            write_plot(&out, plots::names::ASSEMBLY, &plots::assembly(&d)?)?;
         }
         out.write("build_sheet.md", build_sheet::markdown(sheet).as_bytes())?;
     }

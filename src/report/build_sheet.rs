@@ -5,10 +5,12 @@ use crate::assembly::{BuildSheet, ASSEMBLY_POSE_DEG};
 use crate::mechanism::MechanismKind;
 use crate::plots::AssemblyDrawing;
 
-/// The to-scale drawing of a build sheet.
-pub fn drawing(b: &BuildSheet) -> AssemblyDrawing {
+/// The to-scale drawing of a build sheet; the drawing covers the rope-over-guide mechanism only
+/// (`None` for the direct kind, whose build sheet says so).
+pub fn drawing(b: &BuildSheet) -> Option<AssemblyDrawing> {
     let m = &b.mechanism;
-    AssemblyDrawing {
+    let rod_height_m = b.support_height_m?;
+    Some(AssemblyDrawing {
         title: format!(
             "{}: {} {} ×{}/side, at θm = {ASSEMBLY_POSE_DEG}°",
             b.design, b.part.vendor, b.part.part_number, m.count.per_side
@@ -16,7 +18,7 @@ pub fn drawing(b: &BuildSheet) -> AssemblyDrawing {
         link_length_m: b.link_length_m,
         l1_m: m.l1,
         guide_height_m: m.l_s,
-        rod_height_m: b.support_height_m.unwrap_or(f64::NAN),
+        rod_height_m,
         hardware_allowance_m: b.hardware_allowance_m,
         spring_free_length_m: m.rating.free_length,
         spring_outer_diameter_m: b.part.outer_diameter,
@@ -24,7 +26,7 @@ pub fn drawing(b: &BuildSheet) -> AssemblyDrawing {
         rope_offset_m: m.rope_offset(),
         assembly_pose_deg: ASSEMBLY_POSE_DEG,
         range_deg: b.range_deg,
-    }
+    })
 }
 
 fn mm(x: f64) -> String {

@@ -998,11 +998,12 @@ pub fn render_sweep(study: &Study, report: &SweepReport) -> Result<SweepOutputs,
             ));
         }
     }
-    if let (true, Some(sheet)) = (study.output.plots, &report.sheet) {
+    let drawing = report.sheet.as_ref().and_then(super::build_sheet::drawing);
+    if let (true, Some(d)) = (study.output.plots, drawing) {
         plots.push((
             crate::plots::names::ASSEMBLY,
             "Assembly drawing of the #1 design",
-            crate::plots::assembly(&super::build_sheet::drawing(sheet))?,
+            crate::plots::assembly(&d)?,
         ));
     }
     let refs: Vec<(&str, String)> = plots
