@@ -53,6 +53,7 @@ fn run() -> Result<(), Error> {
             l1: *l1,
             l_s: *l_s,
             anchor_x: 0.0,
+            second: None,
             pre_extension: 0.0,
         };
         add_candidate(&mut plot, label, rank + 1, &study.evaluate_spring(spring)?);

@@ -5,6 +5,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::spring::Group;
 use crate::model::Spring;
 
 /// What a spring's datasheet guarantees (SI).
@@ -106,8 +107,22 @@ pub struct Mechanism {
     pub l_s: f64,
     /// x_A (m): the anchor's offset from the vertical through the motor axis.
     pub anchor_x: f64,
+    /// With independent geometry (two springs per side), the second spring of each side's own
+    /// anchor and pre-extension; the fields above are then the first spring's.
+    pub second: Option<Placement>,
     /// e = c + F_i/k_i (m); 0 is the zero-free-length setting. For the direct kind it is
     /// F_i/k_i − L0 − cable (MODEL.md, (M3)).
+    pub pre_extension: f64,
+}
+
+/// Where one spring of a side is anchored, and its pre-extension (independent geometry).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placement {
+    /// l_s (m).
+    pub l_s: f64,
+    /// x_A (m).
+    pub anchor_x: f64,
+    /// e (m).
     pub pre_extension: f64,
 }
 
@@ -213,13 +228,46 @@ impl Mechanism {
 
     /// The mechanism as the model sees it: F = K (d + e) (MODEL.md).
     pub fn spring(&self) -> Spring {
+        let k = self.stiffness();
+        let share = if self.second.is_some() { 0.5 } else { 1.0 };
         Spring {
-            stiffness: self.stiffness(),
+            stiffness: share * k,
             l1: self.l1,
             l_s: self.l_s,
             anchor_x: self.anchor_x,
+            second: self.second.map(|p| Group {
+                stiffness: share * k,
+                l_s: p.l_s,
+                anchor_x: p.anchor_x,
+                pre_extension: p.pre_extension,
+            }),
             pre_extension: self.pre_extension,
         }
+    }
+
+    /// Each spring of a side with its own geometry, as a mechanism of one spring per side (for
+    /// the per-spring limits); the mechanism itself when the springs share the geometry.
+    pub fn placements(&self) -> Vec<Mechanism> {
+        let Some(p) = self.second else {
+            return vec![*self];
+        };
+        let one = Mechanism {
+            count: SpringCount {
+                per_side: 1,
+                sides: self.count.sides,
+            },
+            second: None,
+            ..*self
+        };
+        vec![
+            one,
+            Mechanism {
+                l_s: p.l_s,
+                anchor_x: p.anchor_x,
+                pre_extension: p.pre_extension,
+                ..one
+            },
+        ]
     }
 
     /// c = e − F_i/k_i: extension = d + c.
@@ -397,6 +445,7 @@ mod tests {
         // n (F_i + k_i (d + c)) = K (d + e) with e = c + F_i/k_i.
         let m = Mechanism {
             kind: MechanismKind::RopeOverGuide,
+            second: None,
             anchor_x: 0.0,
             rating: rating(),
             count: SpringCount {
@@ -416,6 +465,7 @@ mod tests {
     fn violations_are_all_reported() {
         let m = Mechanism {
             kind: MechanismKind::RopeOverGuide,
+            second: None,
             anchor_x: 0.0,
             rating: rating(),
             count: SpringCount {

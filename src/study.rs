@@ -17,6 +17,7 @@
 //!     l1: 0.25,
 //!     l_s: 0.297,
 //!     anchor_x: 0.0,
+//!     second: None,
 //!     pre_extension: 0.0,
 //! }));
 //! let evaluation = run_evaluate(&study).unwrap();

@@ -106,6 +106,7 @@ fn spring(m: &Mechanism, stiffness: f64, e: f64) -> Spring {
         l1: m.l1,
         l_s: m.l_s,
         anchor_x: 0.0,
+        second: None,
         pre_extension: e,
     }
 }

@@ -613,6 +613,7 @@ fn failing_candidates_list_every_reason() {
     };
     let mech = Mechanism {
         kind: gravcomp::mechanism::MechanismKind::RopeOverGuide,
+        second: None,
         anchor_x: 0.0,
         rating,
         count: SpringCount {

@@ -244,6 +244,7 @@ fn statics_are_finite_or_refused() {
                 l1: l1_frac * length,
                 l_s,
                 anchor_x: 0.0,
+                second: None,
                 pre_extension: e,
             };
             let arm = Arm::new(&link, G, m_tip, spring);

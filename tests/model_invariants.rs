@@ -13,6 +13,7 @@ fn random_spring(rng: &mut Rng) -> Spring {
         l1: rng.uniform(0.1, 0.6),
         l_s: rng.uniform(0.1, 0.6),
         anchor_x: 0.0,
+        second: None,
         pre_extension: rng.uniform(-0.05, 0.1),
     }
 }
@@ -87,6 +88,7 @@ fn zero_free_length_identity() {
                 l1,
                 l_s,
                 anchor_x: 0.0,
+                second: None,
                 pre_extension: 0.0,
             },
         );

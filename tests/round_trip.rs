@@ -97,6 +97,7 @@ fn the_tolerance_check_scores_with_the_runs_objective() {
         let part = cat.find(Some(&d.vendor), &d.part_number).unwrap();
         let m = Mechanism {
             kind: gravcomp::mechanism::MechanismKind::RopeOverGuide,
+            second: None,
             anchor_x: 0.0,
             rating: part.rating,
             count: SpringCount {

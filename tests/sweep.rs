@@ -71,6 +71,7 @@ fn assert_satisfies_everything(study: &Study, d: &RankedDesign) {
         l1: m.l1,
         l_s: m.l_s,
         anchor_x: 0.0,
+        second: None,
         pre_extension: m.pre_extension,
     };
     let c = m.pre_extension - r.initial_tension / r.rate;
@@ -630,6 +631,7 @@ fn reference_optimum(study: &Study, r: &SpringRating, per_side: usize) -> f64 {
             l1,
             l_s,
             anchor_x: 0.0,
+            second: None,
             pre_extension: e,
         };
         let arm = Arm::new(&study.platform.link, study.platform.gravity, tuned, spring);

@@ -28,6 +28,7 @@ fn part() -> SpringPart {
 fn design(rating: SpringRating) -> Mechanism {
     Mechanism {
         kind: gravcomp::mechanism::MechanismKind::RopeOverGuide,
+        second: None,
         anchor_x: 0.0,
         rating,
         count: SpringCount {
@@ -253,10 +254,7 @@ fn build_sheet_rope_length_follows_the_rope_path() {
     let hook = support - study.rod.hardware_allowance - spring_length;
     let rope = (hook - m.l_s) + ab;
     let rope_length = sheet.rope_length_m.expect("the rope kind has a rope");
-    assert!(
-        (rope_length - rope).abs() < 1e-9,
-        "{rope_length} vs {rope}"
-    );
+    assert!((rope_length - rope).abs() < 1e-9, "{rope_length} vs {rope}");
     assert!(hook > m.l_s, "the hook hangs above the guide");
     assert!((sheet.spring_length_at_assembly_m() - spring_length).abs() < 1e-9);
     let md = gravcomp::report::build_sheet::markdown(&sheet);

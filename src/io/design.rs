@@ -534,6 +534,7 @@ fn resolve_compensator(
             l1: c.l1,
             l_s: c.l_s,
             anchor_x: c.anchor_x,
+            second: None,
             pre_extension: c.pre_extension,
         })),
         StiffnessSpec::Part {
@@ -564,6 +565,7 @@ fn resolve_compensator(
             Ok(FixedCompensator {
                 compensator: Compensator::Real(Mechanism {
                     kind: c.kind,
+                    second: None,
                     rating: part.rating,
                     count: *count,
                     l1: c.l1,
@@ -1247,20 +1249,19 @@ fn validate_compensator(
         None => 0.0,
     };
     let is_part = r.part_number.is_some();
-    let cable = match (&r.cable_m, kind) {
-        (Some(v), MechanismKind::Direct) if is_part => {
-            c.in_range("compensator.cable_m", v, 0.0, length)?
-        }
-        (Some(v), _) => {
-            return Err(src.error_at(
+    let cable =
+        match (&r.cable_m, kind) {
+            (Some(v), MechanismKind::Direct) if is_part => {
+                c.in_range("compensator.cable_m", v, 0.0, length)?
+            }
+            (Some(v), _) => return Err(src.error_at(
                 "compensator.cable_m",
                 v,
                 "goes with catalog springs of `[mechanism] kind = \"direct\"` (their cable sets \
                  the pre-extension)",
-            ))
-        }
-        (None, _) => 0.0,
-    };
+            )),
+            (None, _) => 0.0,
+        };
     if let (Some(v), MechanismKind::Direct, true) = (&r.pre_extension_m, kind, is_part) {
         return Err(src.error_at(
             "compensator.pre_extension_m",
@@ -1493,7 +1494,31 @@ fn validate_search(
         }
         (None, _) => 0.0,
     };
-    let independent_geometry = r.independent_geometry.as_ref().is_some_and(|v| *v.get_ref());
+    let independent_geometry = r
+        .independent_geometry
+        .as_ref()
+        .is_some_and(|v| *v.get_ref());
+    if let (true, Some(v)) = (independent_geometry, &r.independent_geometry) {
+        if per_side.1 != 2 {
+            return Err(src.error_at(
+                "search.independent_geometry",
+                v,
+                format!(
+                    "places two springs per side independently: needs springs_per_side_max = 2 \
+                     (got {})",
+                    per_side.1
+                ),
+            ));
+        }
+        if r.rank_by.as_ref().is_none_or(|k| k.get_ref() != "nominal") {
+            return Err(src.error_at(
+                "search.independent_geometry",
+                v,
+                "the tuning at assembly is not modelled for independently placed springs: set \
+                 search.rank_by = \"nominal\"",
+            ));
+        }
+    }
     let slack_margin = match &r.slack_margin_m {
         Some(v) => c.non_negative("search.slack_margin_m", v)?,
         None => 0.005,

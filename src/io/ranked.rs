@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::catalog;
 use crate::error::{Error, InputError};
-use crate::mechanism::{Compensator, Mechanism, SpringCount};
+use crate::mechanism::{Compensator, Mechanism, Placement, SpringCount};
 use crate::report::ranked::RankedFile;
 use crate::study::{FixedCompensator, Study};
 
@@ -122,6 +122,20 @@ pub fn ranked_compensator(
     }
     let mechanism = Mechanism {
         kind: row.mechanism,
+        second: match row.springs.as_slice() {
+            [] => None,
+            [_, s] if row.springs_per_side == 2 => Some(Placement {
+                l_s: s.l_s_m,
+                anchor_x: s.anchor_x_m,
+                pre_extension: s.pre_extension_m,
+            }),
+            _ => {
+                return Err(bad(
+                    &format!("designs[{i}].springs"),
+                    "one entry per spring of a side, for 2 springs per side".into(),
+                ))
+            }
+        },
         rating: part.rating,
         count,
         l1: row.l1_m,

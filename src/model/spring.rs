@@ -23,6 +23,20 @@ pub fn anchor_distance(l1: f64, l_s: f64, anchor_x: f64, sin_theta: f64, cos_the
         .sqrt()
 }
 
+/// A second group of springs hooked on the same attachment B, with its own anchor and
+/// pre-extension (`search.independent_geometry`, MODEL.md (M5)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Group {
+    /// Its stiffness (N/m), all its springs together.
+    pub stiffness: f64,
+    /// Its anchor's height l_s (m).
+    pub l_s: f64,
+    /// Its anchor's offset x_A (m).
+    pub anchor_x: f64,
+    /// Its pre-extension e (m).
+    pub pre_extension: f64,
+}
+
 /// Total stiffness, geometry and pre-extension of a compensator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Spring {
@@ -37,6 +51,9 @@ pub struct Spring {
     pub anchor_x: f64,
     /// e (m): pre-extension beyond the zero-free-length setting.
     pub pre_extension: f64,
+    /// A second group at the same B with its own anchor and e; `stiffness` and the fields
+    /// above are then the first group's.
+    pub second: Option<Group>,
 }
 
 impl Spring {
@@ -47,6 +64,7 @@ impl Spring {
             l1,
             l_s: 0.0,
             anchor_x: 0.0,
+            second: None,
             pre_extension: 0.0,
         }
     }
@@ -69,9 +87,44 @@ impl Spring {
         self.effective_force_at(s_m, c_m, theta_a)
     }
 
-    /// [`Spring::effective_force`] with sin θm, cos θm given (they are fixed during a solve).
+    /// [`Spring::effective_force`] with sin θm, cos θm given (they are fixed during a solve);
+    /// the two groups' forces add (MODEL.md (M5)).
     #[inline]
     pub fn effective_force_at(&self, sin_m: f64, cos_m: f64, theta_a: f64) -> (f64, f64) {
+        let first = self.first_force_at(sin_m, cos_m, theta_a);
+        match &self.second {
+            None => first,
+            Some(g) => {
+                let (f, df) = self.group(g).first_force_at(sin_m, cos_m, theta_a);
+                (first.0 + f, first.1 + df)
+            }
+        }
+    }
+
+    /// The second group as a spring of its own at the same l1.
+    pub fn group(&self, g: &Group) -> Spring {
+        Spring {
+            stiffness: g.stiffness,
+            l1: self.l1,
+            l_s: g.l_s,
+            anchor_x: g.anchor_x,
+            pre_extension: g.pre_extension,
+            second: None,
+        }
+    }
+
+    /// Each group as a spring of its own: the first, then the second if any.
+    pub fn groups(&self) -> impl Iterator<Item = Spring> + '_ {
+        let first = Spring {
+            second: None,
+            ..*self
+        };
+        std::iter::once(first).chain(self.second.as_ref().map(|g| self.group(g)))
+    }
+
+    /// F_eff and ∂F_eff/∂θa of the first group alone.
+    #[inline]
+    fn first_force_at(&self, sin_m: f64, cos_m: f64, theta_a: f64) -> (f64, f64) {
         if self.stiffness == 0.0 {
             return (0.0, 0.0);
         }
@@ -97,20 +150,28 @@ impl Spring {
     /// Eq (5) as printed (zero-free-length spring), for the estimator (12) and for tests; with
     /// the anchor offset's term of (M2).
     pub fn paper_force(&self, theta_m: f64, theta_a: f64) -> f64 {
-        self.stiffness
-            * (self.l1 * (theta_m - theta_a).sin() + self.l_s * theta_m.cos()
-                - self.anchor_x * theta_m.sin())
+        self.groups()
+            .map(|g| {
+                g.stiffness
+                    * (g.l1 * (theta_m - theta_a).sin() + g.l_s * theta_m.cos()
+                        - g.anchor_x * theta_m.sin())
+            })
+            .sum()
     }
 
     /// F_eff from the geometry itself: the tension along B→A projected on (−sin θm, cos θm).
     /// Slower than [`Spring::effective_force`]; it is the independent check of it.
     pub fn effective_force_from_geometry(&self, theta_m: f64, theta_a: f64) -> f64 {
-        let b = [self.l1 * theta_a.cos(), self.l1 * theta_a.sin()];
-        let a = [self.anchor_x, self.l_s];
-        let ba = [a[0] - b[0], a[1] - b[1]];
-        let d = ba[0].hypot(ba[1]);
-        let tension = self.stiffness * (d + self.pre_extension);
-        let normal = [-theta_m.sin(), theta_m.cos()];
-        tension * (ba[0] * normal[0] + ba[1] * normal[1]) / d
+        self.groups()
+            .map(|g| {
+                let b = [g.l1 * theta_a.cos(), g.l1 * theta_a.sin()];
+                let a = [g.anchor_x, g.l_s];
+                let ba = [a[0] - b[0], a[1] - b[1]];
+                let d = ba[0].hypot(ba[1]);
+                let tension = g.stiffness * (d + g.pre_extension);
+                let normal = [-theta_m.sin(), theta_m.cos()];
+                tension * (ba[0] * normal[0] + ba[1] * normal[1]) / d
+            })
+            .sum()
     }
 }

@@ -61,6 +61,9 @@ pub struct DesignRow {
     pub pre_extension_m: f64,
     /// c = e − F_i/k_i: the spring's extension is |AB| + c (m).
     pub rope_offset_m: f64,
+    /// With independent geometry, each spring of a side (the fields above are the first's).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub springs: Vec<SpringPlacementRow>,
     /// The weighted objective (N·m).
     pub objective_nm: f64,
     /// Worst |Γcoup| over the weighted payloads (N·m).
@@ -140,6 +143,21 @@ pub struct DesignRow {
     pub spring_stress: Option<SpringStress>,
 }
 
+/// One spring of a side placed on its own (`designs[].springs[]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpringPlacementRow {
+    /// l1 (m): shared by the springs of a side (one attachment B).
+    pub l1_m: f64,
+    /// l_s (m).
+    pub l_s_m: f64,
+    /// x_A (m).
+    pub anchor_x_m: f64,
+    /// The cable in series (m); 0 for the rope kind.
+    pub cable_m: f64,
+    /// e (m).
+    pub pre_extension_m: f64,
+}
+
 impl DesignRow {
     /// The row of a checked design at `rank` on `link`.
     pub fn new(rank: usize, c: &CheckedDesign, study: &Study) -> DesignRow {
@@ -163,6 +181,20 @@ impl DesignRow {
             cable_m: m.cable(),
             pre_extension_m: m.pre_extension,
             rope_offset_m: m.rope_offset(),
+            springs: if m.second.is_some() {
+                m.placements()
+                    .iter()
+                    .map(|p| SpringPlacementRow {
+                        l1_m: p.l1,
+                        l_s_m: p.l_s,
+                        anchor_x_m: p.anchor_x,
+                        cable_m: p.cable(),
+                        pre_extension_m: p.pre_extension,
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            },
             objective_nm: a.objective_nm,
             worst_residual_nm: a.worst_residual_nm,
             worst_theta_m_deg: a.worst_theta_m_deg,

@@ -161,6 +161,7 @@ impl ConvexStage<'_, '_> {
             l1,
             l_s,
             anchor_x,
+            second: None,
             pre_extension: e,
         };
         self.terms(l1)
@@ -313,7 +314,9 @@ impl CostFunction for ConvexStage<'_, '_> {
         let b = self.ctx.problem.bounds;
         let l1 = p[0].clamp(b.l1.0, b.l1.1);
         let l_s = p[1].clamp(b.l_s.0, b.l_s.1);
-        let x = p.get(2).map_or(b.anchor_x.0, |x| x.clamp(b.anchor_x.0, b.anchor_x.1));
+        let x = p
+            .get(2)
+            .map_or(b.anchor_x.0, |x| x.clamp(b.anchor_x.0, b.anchor_x.1));
         let mut penalty = PENALTY * ((p[0] - l1).abs() + (p[1] - l_s).abs());
         if let Some(px) = p.get(2) {
             penalty += PENALTY * (px - x).abs();
@@ -549,18 +552,30 @@ pub fn finish(
     geometry: Geometry,
 ) -> Result<RankedDesign, PruneReason> {
     let problem = ctx.problem;
-    let rod = &problem.rod;
-    let rating = part.rating;
-    let kind = problem.bounds.kind;
-    let mut mechanism = Mechanism {
-        kind,
-        rating,
+    let mechanism = Mechanism {
+        kind: problem.bounds.kind,
+        rating: part.rating,
         count,
         l1: geometry.l1,
         l_s: geometry.l_s,
         anchor_x: geometry.anchor_x,
+        second: None,
         pre_extension: geometry.pre_extension,
     };
+    finish_mechanism(ctx, part, mechanism)
+}
+
+/// [`finish`] for a mechanism; with independent geometry a limit broken with the actual
+/// deflection prunes the design (its e are not moved back).
+pub fn finish_mechanism(
+    ctx: &SearchContext,
+    part: &SpringPart,
+    mut mechanism: Mechanism,
+) -> Result<RankedDesign, PruneReason> {
+    let problem = ctx.problem;
+    let rod = &problem.rod;
+    let rating = part.rating;
+    let kind = mechanism.kind;
     let mut upper = rating.max_extension.min(rating.usable_extension());
     if kind == MechanismKind::RopeOverGuide {
         upper = upper
@@ -601,6 +616,9 @@ pub fn finish(
                 robustness: None,
             });
         };
+        if mechanism.second.is_some() {
+            return Err(PruneReason::Violates(first));
+        }
         let u = check.usage;
         let raise = rod.slack_margin - u.extension_min_m;
         let room = upper - u.extension_max_m;

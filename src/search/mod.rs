@@ -14,6 +14,7 @@ pub mod candidate;
 pub mod context;
 pub mod convex;
 pub mod ideal;
+pub mod independent;
 pub mod nelder_mead;
 pub mod objective;
 pub mod refine;
@@ -668,6 +669,18 @@ pub fn sweep(
         return Err(Cancelled);
     }
     let mut designs = top.items;
+    if problem.bounds.independent_geometry {
+        designs = designs
+            .into_par_iter()
+            .map(|d| {
+                catalog
+                    .find(Some(&d.vendor), &d.part_number)
+                    .and_then(|part| independent::split(&ctx, part, &d))
+                    .unwrap_or(d)
+            })
+            .collect();
+        designs.sort_by(|a, b| a.key_cmp(b));
+    }
     if tuned {
         let coarse = problem.tuner(config.coarse_step_deg);
         let fine = problem.tuner(config.tuning_step_deg);

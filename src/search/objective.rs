@@ -49,6 +49,7 @@ impl Geometry {
             l1: self.l1,
             l_s: self.l_s,
             anchor_x: self.anchor_x,
+            second: None,
             pre_extension: self.pre_extension,
         }
     }
@@ -207,7 +208,10 @@ mod tests {
             dlo = dlo.min(d);
             dhi = dhi.max(d);
         }
-        assert!((lo - dlo).abs() < 1e-9 && (hi - dhi).abs() < 1e-9, "{lo} {dlo} {hi} {dhi}");
+        assert!(
+            (lo - dlo).abs() < 1e-9 && (hi - dhi).abs() < 1e-9,
+            "{lo} {dlo} {hi} {dhi}"
+        );
         // The grid alone misses the shortest |AB| by more than a millimetre here.
         let grid_lo = grid
             .iter()

@@ -479,7 +479,12 @@ impl<'a> Tuner<'a> {
                 let guide_m = p.setting.guide as f64 * self.adjustment.guide_step_m;
                 let b = built(m, &devs[j], 0.0, guide_m);
                 let w = self.window(&b);
-                fill_rows(&terms[t].1, (b.l1, b.l_s, b.anchor_x), b.stiffness(), &mut rows);
+                fill_rows(
+                    &terms[t].1,
+                    (b.l1, b.l_s, b.anchor_x),
+                    b.stiffness(),
+                    &mut rows,
+                );
                 let e0 = b.pre_extension;
                 let free = argmin_1d(self.objective, &rows, e0 - reach, e0 + reach);
                 let outside = (w.lo - free).max(free - w.hi).max(0.0);

@@ -27,6 +27,7 @@ pub fn paper_spring() -> Spring {
         l1: 0.250,
         l_s: 0.297,
         anchor_x: 0.0,
+        second: None,
         pre_extension: 0.0,
     }
 }
