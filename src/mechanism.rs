@@ -141,6 +141,7 @@ pub struct Usage {
     pub load_used_percent: f64,
     /// Rod height needed: l_s + L0 + largest extension + hardware allowance (m); `None` for the
     /// direct kind, which has no rod.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub rod_height_m: Option<f64>,
 }
 
@@ -313,7 +314,7 @@ impl Mechanism {
             extension_used_percent: 100.0 * x_max / self.rating.usable_extension(),
             load_used_percent: 100.0 * f_max / self.rating.max_load,
             rod_height_m: (self.kind == MechanismKind::RopeOverGuide)
-                .then(|| self.l_s + self.rating.free_length + x_max + rod.hardware_allowance),
+                .then_some(self.l_s + self.rating.free_length + x_max + rod.hardware_allowance),
         }
     }
 

@@ -131,6 +131,41 @@ fn mechanism_force_equals_eq5_at_zero_pre_extension() {
     }
 }
 
+/// With the anchor off the vertical and a second group on its own anchor (MODEL.md (M2), (M5)),
+/// F_eff is still the tensions K (d + e) along B→A projected on the link normal, its analytic
+/// ∂F_eff/∂θa matches a central difference, and the groups' forces add.
+#[test]
+fn offset_anchor_and_second_group_match_the_geometry() {
+    use gravcomp::model::spring::Group;
+    let mut rng = Rng(17);
+    for _ in 0..1000 {
+        let mut sp = random_spring(&mut rng);
+        sp.anchor_x = rng.uniform(-0.2, 0.2);
+        let g = Group {
+            stiffness: rng.uniform(100.0, 2000.0),
+            l_s: rng.uniform(0.1, 0.6),
+            anchor_x: rng.uniform(-0.2, 0.2),
+            pre_extension: rng.uniform(-0.05, 0.1),
+        };
+        let theta_m = rng.uniform(0.0, 2.0 * PI);
+        let theta_a = theta_m + rng.uniform(-0.05, 0.05);
+        let one = sp.effective_force(theta_m, theta_a).0;
+        let geometric = sp.effective_force_from_geometry(theta_m, theta_a);
+        assert!((one - geometric).abs() < 1e-9 * one.abs().max(1.0));
+        let alone = sp.group(&g).effective_force(theta_m, theta_a).0;
+        sp.second = Some(g);
+        let (both, df) = sp.effective_force(theta_m, theta_a);
+        assert!((both - (one + alone)).abs() < 1e-9 * both.abs().max(1.0));
+        let geometric = sp.effective_force_from_geometry(theta_m, theta_a);
+        assert!((both - geometric).abs() < 1e-9 * both.abs().max(1.0));
+        let h = 1e-6;
+        let fd = (sp.effective_force(theta_m, theta_a + h).0
+            - sp.effective_force(theta_m, theta_a - h).0)
+            / (2.0 * h);
+        assert!((fd - df).abs() < 1e-5 * df.abs().max(1.0), "{fd} vs {df}");
+    }
+}
+
 /// The analytic ∂F_eff/∂θa used by Newton matches a central difference.
 #[test]
 fn force_derivative_matches_finite_difference() {

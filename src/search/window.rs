@@ -79,3 +79,53 @@ impl PreExtensionWindow {
         self.hi - self.lo
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cable_range_cuts_the_window_to_what_a_direct_spring_can_build() {
+        // k = 100 N/m, F_i = 5 N, L0 = 0.1 m: e0 = F_i/k − L0 = −0.05 m with no cable.
+        let rating = SpringRating {
+            rate: 100.0,
+            initial_tension: 5.0,
+            free_length: 0.1,
+            max_extension: 0.2,
+            max_load: 100.0,
+        };
+        let rod = RodLimits {
+            height_limit: f64::INFINITY,
+            hardware_allowance: 0.0,
+            slack_margin: 0.005,
+        };
+        // |AB| from 0.2 to 0.3 m: x ≥ 0.005 needs e ≥ 0.05 + 0.005 − 0.2 = −0.145;
+        // x ≤ 0.2 needs e ≤ 0.2 + 0.05 − 0.3 = −0.05.
+        let w = PreExtensionWindow::new(
+            &rating,
+            &rod,
+            MechanismKind::Direct,
+            0.2,
+            (0.2, 0.3),
+            (0.0, 0.0),
+        );
+        assert!((w.lo + 0.145).abs() < 1e-12 && (w.hi + 0.05).abs() < 1e-12);
+        let c = w.with_cable(&rating, 0.03);
+        assert!(
+            (c.lo + 0.08).abs() < 1e-12 && (c.hi + 0.05).abs() < 1e-12,
+            "{c:?}"
+        );
+        // A shorter path leaves the spring below its free length even with no cable: slack.
+        let short = PreExtensionWindow::new(
+            &rating,
+            &rod,
+            MechanismKind::Direct,
+            0.2,
+            (0.05, 0.1),
+            (0.0, 0.0),
+        );
+        let s = short.with_cable(&rating, 0.03);
+        assert!(!s.is_open());
+        assert_eq!(s.binding, Limit::Slack);
+    }
+}
