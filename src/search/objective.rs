@@ -196,8 +196,8 @@ mod tests {
 
     #[test]
     fn rope_range_with_an_anchor_offset_matches_a_dense_scan() {
-        // A offset sideways: the extremes of |AB| fall between the 10° poses.
-        let (l1, l_s, x) = (0.2, 0.15, 0.07);
+        // A offset sideways: the shortest |AB| falls at 115°, between the 10° poses.
+        let (l1, l_s, x) = (0.2, 0.15, -0.07);
         let grid = PoseGrid::from_degrees(100.0, 260.0, 10.0);
         let (lo, hi) = rigid_rope_range(l1, l_s, x, &grid);
         let n = 200_000;
