@@ -339,6 +339,17 @@ impl PoseGrid {
         (0..self.len()).map(|i| self.theta(i))
     }
 
+    /// Every pose with its sine and cosine, [θ, sin θ, cos θ], for inner loops that need them
+    /// at every call.
+    pub fn sin_cos_table(&self) -> Vec<[f64; 3]> {
+        self.iter()
+            .map(|th| {
+                let (s, c) = th.sin_cos();
+                [th, s, c]
+            })
+            .collect()
+    }
+
     /// The same range with a coarser step, for a search's inner loop: the largest whole multiple
     /// of this grid's step not above `step` (at least the step itself), so that every pose of
     /// the coarse grid is a pose of this one and an objective's worst case over the coarse grid

@@ -6,6 +6,7 @@
 
 use nalgebra::{Matrix2, Vector2};
 
+use super::angle::offset_sin_cos;
 use super::arm::Arm;
 
 /// Newton stops when the step is below this (rad).
@@ -68,7 +69,8 @@ impl Arm {
         theta_a: f64,
     ) -> (f64, f64, LoopState) {
         let (theta_m, sin_m, cos_m) = pose;
-        let (f, df) = self.spring.effective_force_at(sin_m, cos_m, theta_a);
+        let (s_a, c_a) = offset_sin_cos(sin_m, cos_m, theta_a - theta_m);
+        let (f, df) = self.spring.effective_force_sc(sin_m, cos_m, s_a, c_a);
         let acc =
             -(self.gamma2 * cos_t + self.c_f * f + self.k_b * (theta_t - theta_m)) / self.gamma1;
         let d_acc = -self.c_f * df / self.gamma1;
@@ -133,8 +135,9 @@ impl Arm {
         let c_gc = self.b_g + 2.0 * self.a_g; // ∂(Γa + 2Γcoup)/∂cos θt at θ̈t = 0
         let mut previous_step = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
-            let (sin_t, cos_t) = theta_t.sin_cos();
-            let (f, df) = self.spring.effective_force_at(sin_m, cos_m, theta_a);
+            let (sin_t, cos_t) = offset_sin_cos(sin_m, cos_m, theta_t - theta_m);
+            let (s_a, c_a) = offset_sin_cos(sin_m, cos_m, theta_a - theta_m);
+            let (f, df) = self.spring.effective_force_sc(sin_m, cos_m, s_a, c_a);
             // (2) with θ̈t = 0, and (7) with (A), (B) at θ̈t = 0.
             let r = Vector2::new(
                 self.gamma2 * cos_t + self.c_f * f + self.k_b * (theta_t - theta_m),
@@ -146,9 +149,16 @@ impl Arm {
                 -self.c7 * c_gc * sin_t,
                 1.0 - 2.0 * self.c7 * self.a_f * df,
             );
-            let Some(step) = jac.lu().solve(&r) else {
+            // The 2×2 solve by Cramer's rule: the Jacobian is close to diag(k_b, 1) for any
+            // link the input checks admit, so no pivoting is needed.
+            let det = jac.determinant();
+            if det == 0.0 || !det.is_finite() {
                 break;
-            };
+            }
+            let step = Vector2::new(
+                (r[0] * jac[(1, 1)] - jac[(0, 1)] * r[1]) / det,
+                (jac[(0, 0)] * r[1] - jac[(1, 0)] * r[0]) / det,
+            );
             let size = step[0].abs().max(step[1].abs());
             if !size.is_finite() {
                 break;
@@ -156,7 +166,7 @@ impl Arm {
             theta_t -= step[0];
             theta_a -= step[1];
             if converged(size, previous_step) {
-                let state = self.static_state(theta_m, theta_t, theta_a);
+                let state = self.static_state((theta_m, sin_m, cos_m), theta_t, theta_a);
                 if state.gamma_coup.is_finite() && state.f_eff.is_finite() {
                     return Ok(state);
                 }
@@ -167,17 +177,21 @@ impl Arm {
         Err(NoConvergence { theta_m })
     }
 
-    /// The static quantities at a converged (θt, θa).
-    fn static_state(&self, theta_m: f64, theta_t: f64, theta_a: f64) -> LoopState {
-        let (f, _) = self.spring.effective_force(theta_m, theta_a);
+    /// The static quantities at a converged (θt, θa); `pose` is (θm, sin θm, cos θm).
+    fn static_state(&self, pose: (f64, f64, f64), theta_t: f64, theta_a: f64) -> LoopState {
+        let (theta_m, sin_m, cos_m) = pose;
+        let (s_a, c_a) = offset_sin_cos(sin_m, cos_m, theta_a - theta_m);
+        let (f, _) = self.spring.effective_force_sc(sin_m, cos_m, s_a, c_a);
+        let cos_t = offset_sin_cos(sin_m, cos_m, theta_t - theta_m).1;
         LoopState {
             theta_m,
             theta_t,
             theta_a,
             f_eff: f,
             tip_acc: 0.0,
-            gamma_coup: self.coupling_torque(theta_t, 0.0, f),
-            gamma_a: self.attachment_torque(theta_t, 0.0),
+            // (A) and (B) at θ̈t = 0.
+            gamma_coup: self.a_g * cos_t - self.a_f * f,
+            gamma_a: self.b_g * cos_t,
         }
     }
 

@@ -1,6 +1,7 @@
 //! The flexible-link model of MODEL.md: link coefficients, the spring force, the implicit loop
 //! (statics and dynamics), the natural frequency and the estimators.
 
+pub mod angle;
 pub mod arm;
 pub mod estimators;
 pub mod loop_solve;

@@ -95,11 +95,18 @@ impl Spring {
     /// the two groups' forces add (MODEL.md (M5)).
     #[inline]
     pub fn effective_force_at(&self, sin_m: f64, cos_m: f64, theta_a: f64) -> (f64, f64) {
-        let first = self.first_force_at(sin_m, cos_m, theta_a);
+        let (s_a, c_a) = theta_a.sin_cos();
+        self.effective_force_sc(sin_m, cos_m, s_a, c_a)
+    }
+
+    /// [`Spring::effective_force`] from sin and cos of θm and θa.
+    #[inline]
+    pub fn effective_force_sc(&self, sin_m: f64, cos_m: f64, s_a: f64, c_a: f64) -> (f64, f64) {
+        let first = self.first_force_at(sin_m, cos_m, s_a, c_a);
         match &self.second {
             None => first,
             Some(g) => {
-                let (f, df) = self.group(g).first_force_at(sin_m, cos_m, theta_a);
+                let (f, df) = self.group(g).first_force_at(sin_m, cos_m, s_a, c_a);
                 (first.0 + f, first.1 + df)
             }
         }
@@ -128,11 +135,10 @@ impl Spring {
 
     /// F_eff and ∂F_eff/∂θa of the first group alone.
     #[inline]
-    fn first_force_at(&self, sin_m: f64, cos_m: f64, theta_a: f64) -> (f64, f64) {
+    fn first_force_at(&self, sin_m: f64, cos_m: f64, s_a: f64, c_a: f64) -> (f64, f64) {
         if self.stiffness == 0.0 {
             return (0.0, 0.0);
         }
-        let (s_a, c_a) = theta_a.sin_cos();
         // sin(θm − θa), cos(θm − θa) from one sin_cos of θa.
         let s_ma = sin_m * c_a - cos_m * s_a;
         let c_ma = cos_m * c_a + sin_m * s_a;

@@ -7,6 +7,7 @@ use argmin::core::{CostFunction, Error as ArgminError};
 
 use crate::catalog::SpringPart;
 use crate::mechanism::{Limit, Mechanism, MechanismKind, SpringCount, SpringRating};
+use crate::model::angle::{offset_sin_cos, small_sin_cos};
 use crate::model::spring::anchor_distance;
 use crate::model::{Arm, Spring};
 
@@ -16,7 +17,7 @@ use super::nelder_mead::{minimise, simplex, Run};
 use super::objective::{Geometry, Objective, WeightedPayload};
 use super::refine::{polish, window_at, Polish, INFEASIBLE, PENALTY};
 use super::RankedDesign;
-use crate::platform::{Platform, PoseGrid};
+use crate::platform::Platform;
 
 /// Why a candidate left the search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -116,7 +117,7 @@ impl ConvexStage<'_, '_> {
         terms_on(
             self.ctx.problem.platform,
             &self.ctx.coarse.payloads,
-            &self.ctx.lp_grid,
+            &self.ctx.lp_poses,
             l1,
         )
     }
@@ -149,7 +150,21 @@ impl ConvexStage<'_, '_> {
 
     /// The convex stage at (l1, l_s, x_A).
     pub fn at(&self, at: (f64, f64, f64)) -> ConvexPoint {
-        self.solve(at, &self.terms(at.0), &mut Vec::new())
+        // Nelder–Mead calls this hundreds of times per candidate: reuse the buffers.
+        thread_local! {
+            static SCRATCH: std::cell::RefCell<(Vec<Term>, Vec<(f64, f64)>)> =
+                const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+        }
+        SCRATCH.with_borrow_mut(|(terms, rows)| {
+            terms_into(
+                self.ctx.problem.platform,
+                &self.ctx.coarse.payloads,
+                &self.ctx.lp_poses,
+                at.0,
+                terms,
+            );
+            self.solve(at, terms, rows)
+        })
     }
 
     /// β at (l1, l_s, e): the largest, over the rows, of how much the Γcoup left out of (7)
@@ -179,39 +194,55 @@ impl ConvexStage<'_, '_> {
 pub fn terms_on(
     platform: &Platform,
     payloads: &[WeightedPayload],
-    grid: &PoseGrid,
+    poses: &[[f64; 3]],
     l1: f64,
 ) -> Vec<Term> {
+    let mut out = Vec::with_capacity(poses.len() * payloads.len());
+    terms_into(platform, payloads, poses, l1, &mut out);
+    out
+}
+
+/// [`terms_on`] into `out` (cleared first); `poses` from [`crate::platform::PoseGrid::sin_cos_table`].
+pub fn terms_into(
+    platform: &Platform,
+    payloads: &[WeightedPayload],
+    poses: &[[f64; 3]],
+    l1: f64,
+    out: &mut Vec<Term>,
+) {
+    out.clear();
     let spring = Spring::none(l1);
-    let mut out = Vec::with_capacity(grid.len() * payloads.len());
     for pay in payloads {
         let arm = Arm::new(&platform.link, platform.gravity, pay.mass, spring);
         let lam = arm.lambda;
-        for th in grid.iter() {
-            let mut tt = th;
+        for &[th, sin_m, cos_m] in poses {
+            // θt = θm + δt, θa = θm + δa: their sin and cos from θm's (model::angle).
+            let mut dt = 0.0;
             let mut ga = 0.0;
             for _ in 0..3 {
-                ga = arm.b_g * tt.cos();
-                tt = th + arm.c8 * (lam - 2.0) * ga;
+                ga = arm.b_g * offset_sin_cos(sin_m, cos_m, dt).1;
+                dt = arm.c8 * (lam - 2.0) * ga;
             }
-            let ta = th - arm.c7 * ga;
+            let (sin_t, cos_t) = offset_sin_cos(sin_m, cos_m, dt);
+            let da = -arm.c7 * ga;
+            let ta = th + da;
+            let (sin_a, cos_a) = offset_sin_cos(sin_m, cos_m, da);
             out.push(Term {
                 w: pay.weight,
-                a_g_cos_t: arm.a_g * tt.cos(),
+                a_g_cos_t: arm.a_g * cos_t,
                 a_f: arm.a_f,
-                cos_m: th.cos(),
-                sin_m: th.sin(),
-                sin_ma: (th - ta).sin(),
-                sin_a: ta.sin(),
-                cos_a: ta.cos(),
+                cos_m,
+                sin_m,
+                sin_ma: small_sin_cos(-da).0,
+                sin_a,
+                cos_a,
                 theta_m: th,
                 theta_a: ta,
-                beta_t: arm.a_g * tt.sin().abs() * arm.c8 * (lam * lam - 3.0 * lam).abs(),
+                beta_t: arm.a_g * sin_t.abs() * arm.c8 * (lam * lam - 3.0 * lam).abs(),
                 c7: arm.c7,
             });
         }
     }
-    out
 }
 
 /// The affine residual rows r_k(e) = a_k + b_k e of the convex stage at (l1, l_s, x_A) with

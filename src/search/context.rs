@@ -15,6 +15,8 @@ pub struct SearchContext<'a> {
     pub full: Evaluator<'a>,
     /// Poses of the global scan's convex stage (a subset of the scoring grid).
     pub lp_grid: PoseGrid,
+    /// The same poses with their sines and cosines.
+    pub lp_poses: Vec<[f64; 3]>,
 }
 
 /// Points across [lo, hi], both ends included.
@@ -40,6 +42,7 @@ impl<'a> SearchContext<'a> {
             coarse: Evaluator::new(problem.platform, coarse, c.objective),
             full: Evaluator::new(problem.platform, grid, c.objective),
             lp_grid: rough,
+            lp_poses: rough.sin_cos_table(),
         }
     }
 

@@ -287,6 +287,8 @@ pub struct Tuner<'a> {
     pub adjustment: Adjustment,
     /// Poses of the convex stage that picks the setting (a subset of `poses`).
     pub proxy_poses: PoseGrid,
+    /// The same poses with their sines and cosines.
+    proxy_table: Vec<[f64; 3]>,
     /// The flexible objective on `poses`: what a tuning is scored by.
     full: Evaluator<'a>,
     /// The flexible objective on `proxy_poses`: the descent between settings.
@@ -360,6 +362,7 @@ impl<'a> Tuner<'a> {
             payloads,
             adjustment,
             proxy_poses,
+            proxy_table: proxy_poses.sin_cos_table(),
         }
     }
 
@@ -419,7 +422,7 @@ impl<'a> Tuner<'a> {
             let t = match terms.iter().position(|(x, _)| *x == key_l1) {
                 Some(i) => i,
                 None => {
-                    let tm = terms_on(self.platform, &self.payloads, &self.proxy_poses, l1);
+                    let tm = terms_on(self.platform, &self.payloads, &self.proxy_table, l1);
                     terms.push((key_l1, tm));
                     terms.len() - 1
                 }
@@ -687,7 +690,7 @@ impl<'a> Tuner<'a> {
 
     /// The convex stage's objective of `m` built exactly, at the nominal setting.
     pub fn proxy_nominal(&self, m: &Mechanism) -> f64 {
-        let terms = terms_on(self.platform, &self.payloads, &self.proxy_poses, m.l1);
+        let terms = terms_on(self.platform, &self.payloads, &self.proxy_table, m.l1);
         let mut rows = Vec::new();
         fill_rows(&terms, (m.l1, m.l_s, m.anchor_x), m.stiffness(), &mut rows);
         value_1d(self.objective, &rows, m.pre_extension)
