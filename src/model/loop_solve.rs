@@ -130,8 +130,17 @@ impl Arm {
         theta_m: f64,
         guess: Option<(f64, f64)>,
     ) -> Result<LoopState, NoConvergence> {
-        let (mut theta_t, mut theta_a) = guess.unwrap_or((theta_m, theta_m));
         let (sin_m, cos_m) = theta_m.sin_cos();
+        self.solve_static_at([theta_m, sin_m, cos_m], guess)
+    }
+
+    /// [`Arm::solve_static`] at the pose [θm, sin θm, cos θm].
+    pub fn solve_static_at(
+        &self,
+        [theta_m, sin_m, cos_m]: [f64; 3],
+        guess: Option<(f64, f64)>,
+    ) -> Result<LoopState, NoConvergence> {
+        let (mut theta_t, mut theta_a) = guess.unwrap_or((theta_m, theta_m));
         let c_gc = self.b_g + 2.0 * self.a_g; // ∂(Γa + 2Γcoup)/∂cos θt at θ̈t = 0
         let mut previous_step = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {

@@ -80,6 +80,12 @@ impl Spring {
         anchor_distance(self.l1, self.l_s, self.anchor_x, s, c)
     }
 
+    /// [`Spring::length_ab`] from sin θa and cos θa.
+    #[inline]
+    pub fn length_ab_sc(&self, sin_a: f64, cos_a: f64) -> f64 {
+        anchor_distance(self.l1, self.l_s, self.anchor_x, sin_a, cos_a)
+    }
+
     /// F_eff and ∂F_eff/∂θa at (θm, θa).
     ///
     /// F_eff = K (1 + e/d) (λ l sin(θm − θa) + l_s cos θm − x_A sin θm): eq (5) times the real

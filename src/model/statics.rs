@@ -22,4 +22,22 @@ impl Arm {
         }
         Ok(())
     }
+
+    /// [`Arm::for_each_static`] on poses [θm, sin θm, cos θm] (`PoseGrid::sin_cos_table`);
+    /// `visit` also gets the pose.
+    pub fn for_each_static_on(
+        &self,
+        poses: &[[f64; 3]],
+        mut visit: impl FnMut(&LoopState, &[f64; 3]),
+    ) -> Result<(), NoConvergence> {
+        let mut offset: Option<(f64, f64)> = None;
+        for pose in poses {
+            let theta_m = pose[0];
+            let guess = offset.map(|(dt, da)| (theta_m + dt, theta_m + da));
+            let s = self.solve_static_at(*pose, guess)?;
+            offset = Some((s.theta_t - theta_m, s.theta_a - theta_m));
+            visit(&s, pose);
+        }
+        Ok(())
+    }
 }

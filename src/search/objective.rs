@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::angle::offset_sin_cos;
 use crate::model::spring::anchor_distance;
 use crate::model::{Arm, NoConvergence, Spring};
 use crate::platform::{Platform, PoseGrid};
@@ -75,6 +76,8 @@ pub struct Evaluator<'a> {
     pub payloads: Vec<WeightedPayload>,
     /// The poses.
     pub grid: PoseGrid,
+    /// The same poses with their sines and cosines.
+    pub poses: Vec<[f64; 3]>,
     /// What is minimised.
     pub objective: Objective,
 }
@@ -95,6 +98,7 @@ impl<'a> Evaluator<'a> {
             platform,
             payloads,
             grid,
+            poses: grid.sin_cos_table(),
             objective,
         }
     }
@@ -113,12 +117,13 @@ impl<'a> Evaluator<'a> {
         let mut rope_max = f64::NEG_INFINITY;
         for p in &self.payloads {
             let arm = self.arm(p.mass, spring);
-            arm.for_each_static(&self.grid, |s| {
+            arm.for_each_static_on(&self.poses, |s, &[_, sin_m, cos_m]| {
                 let r = p.weight * s.gamma_coup;
                 worst = worst.max(r.abs());
                 sum_sq += r * r;
                 count += 1;
-                let d = spring.length_ab(s.theta_a);
+                let (sin_a, cos_a) = offset_sin_cos(sin_m, cos_m, s.theta_a - s.theta_m);
+                let d = spring.length_ab_sc(sin_a, cos_a);
                 rope_min = rope_min.min(d);
                 rope_max = rope_max.max(d);
             })?;

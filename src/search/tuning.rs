@@ -346,10 +346,11 @@ impl<'a> Tuner<'a> {
         proxy_step_deg: f64,
     ) -> Tuner<'a> {
         let proxy_poses = poses.coarsened(proxy_step_deg.to_radians());
-        let evaluator = |grid| Evaluator {
+        let evaluator = |grid: PoseGrid| Evaluator {
             platform,
             payloads: payloads.clone(),
             grid,
+            poses: grid.sin_cos_table(),
             objective,
         };
         Tuner {
