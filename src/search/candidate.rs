@@ -151,8 +151,9 @@ impl ConvexStage<'_, '_> {
     /// The convex stage at (l1, l_s, x_A).
     pub fn at(&self, at: (f64, f64, f64)) -> ConvexPoint {
         // Nelder–Mead calls this hundreds of times per candidate: reuse the buffers.
+        type Buffers = (Vec<Term>, Vec<(f64, f64)>);
         thread_local! {
-            static SCRATCH: std::cell::RefCell<(Vec<Term>, Vec<(f64, f64)>)> =
+            static SCRATCH: std::cell::RefCell<Buffers> =
                 const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
         }
         SCRATCH.with_borrow_mut(|(terms, rows)| {
