@@ -191,16 +191,14 @@ impl Arm {
         let (theta_m, sin_m, cos_m) = pose;
         let (s_a, c_a) = offset_sin_cos(sin_m, cos_m, theta_a - theta_m);
         let (f, _) = self.spring.effective_force_sc(sin_m, cos_m, s_a, c_a);
-        let cos_t = offset_sin_cos(sin_m, cos_m, theta_t - theta_m).1;
         LoopState {
             theta_m,
             theta_t,
             theta_a,
             f_eff: f,
             tip_acc: 0.0,
-            // (A) and (B) at θ̈t = 0.
-            gamma_coup: self.a_g * cos_t - self.a_f * f,
-            gamma_a: self.b_g * cos_t,
+            gamma_coup: self.coupling_torque(theta_t, 0.0, f),
+            gamma_a: self.attachment_torque(theta_t, 0.0),
         }
     }
 
