@@ -219,7 +219,22 @@ fn check_series(
             ),
         });
     }
-    for mut v in compensator.violations(rope_min, rope_max, &setup.rod) {
+    let mut spring_violations = compensator.violations(rope_min, rope_max, &setup.rod);
+    // With independent geometry the second spring of a side has its own |AB| range.
+    if let Compensator::Real(m) = compensator {
+        if let (Some(second), Some(g)) = (m.placements().get(1), spring.groups().nth(1)) {
+            let (lo, hi) = samples.iter().fold((f64::INFINITY, 0.0_f64), |(a, b), s| {
+                let d = g.length_ab(s.state.theta_a);
+                (a.min(d), b.max(d))
+            });
+            for v in second.violations(&second.usage(lo, hi, &setup.rod), &setup.rod) {
+                if !spring_violations.iter().any(|w| w.limit == v.limit) {
+                    spring_violations.push(v);
+                }
+            }
+        }
+    }
+    for mut v in spring_violations {
         if matches!(compensator, Compensator::Real(_)) {
             v.detail.push_str(" (during the motion)");
         }
