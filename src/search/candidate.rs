@@ -395,7 +395,7 @@ pub fn explore(
         rating: *rating,
         stiffness,
     };
-    let l1s: Vec<f64> = linspace(b.l1.0, b.l1.1, n).collect();
+    let l1s: Vec<f64> = ctx.scan_l1.iter().map(|(l1, _)| *l1).collect();
     let lss: Vec<f64> = linspace(b.l_s.0, b.l_s.1, n).collect();
     let xs: Vec<f64> = if b.anchor_x_free() {
         linspace(b.anchor_x.0, b.anchor_x.1, config.scan_anchor_points.max(2)).collect()
@@ -405,11 +405,11 @@ pub fn explore(
     let mut open = Vec::new();
     let mut widest: Option<(f64, Limit)> = None;
     let mut rows = Vec::new();
-    for (i, &l1) in l1s.iter().enumerate() {
-        let terms = stage.terms(l1);
+    for (i, (l1, terms)) in ctx.scan_l1.iter().enumerate() {
+        let l1 = *l1;
         for (j, &l_s) in lss.iter().enumerate() {
             for (k, &x) in xs.iter().enumerate() {
-                let c = stage.solve((l1, l_s, x), &terms, &mut rows);
+                let c = stage.solve((l1, l_s, x), terms, &mut rows);
                 if c.value.is_finite() {
                     open.push((c.value, [i, j, k], c));
                 } else if widest.is_none_or(|(w, _)| c.width > w) {

@@ -1,5 +1,6 @@
 //! What every candidate of one sweep shares: the problem and its evaluators.
 
+use super::candidate::{terms_on, Term};
 use super::objective::Evaluator;
 use super::SearchProblem;
 use crate::platform::PoseGrid;
@@ -17,6 +18,9 @@ pub struct SearchContext<'a> {
     pub lp_grid: PoseGrid,
     /// The same poses with their sines and cosines.
     pub lp_poses: Vec<[f64; 3]>,
+    /// The global scan's l1 values and the convex stage's l1-only terms there, the same for
+    /// every candidate: computed once per sweep.
+    pub scan_l1: Vec<(f64, Vec<Term>)>,
 }
 
 /// Points across [lo, hi], both ends included.
@@ -37,12 +41,22 @@ impl<'a> SearchContext<'a> {
         let grid = problem.poses;
         let coarse = grid.coarsened(c.refine_step_deg.to_radians());
         let rough = grid.coarsened(c.coarse_step_deg.to_radians());
+        let coarse = Evaluator::new(problem.platform, coarse, c.objective);
+        let lp_poses = rough.sin_cos_table();
+        let b = problem.bounds;
+        let scan_l1 = linspace(b.l1.0, b.l1.1, c.scan_points.max(2))
+            .map(|l1| {
+                let t = terms_on(problem.platform, &coarse.payloads, &lp_poses, l1);
+                (l1, t)
+            })
+            .collect();
         SearchContext {
             problem,
-            coarse: Evaluator::new(problem.platform, coarse, c.objective),
+            coarse,
             full: Evaluator::new(problem.platform, grid, c.objective),
             lp_grid: rough,
-            lp_poses: rough.sin_cos_table(),
+            lp_poses,
+            scan_l1,
         }
     }
 
