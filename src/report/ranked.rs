@@ -418,7 +418,7 @@ pub fn strength_summary(f: &StrengthFailures) -> String {
 /// Pruning summary, for people.
 pub fn pruned_summary(p: &PruneCounts) -> String {
     let rows = [
-        ("slack rope", p.slack),
+        ("slack (extension below the margin)", p.slack),
         ("over-extension", p.over_extension),
         ("over-load", p.over_load),
         ("rod too short", p.rod_height),
