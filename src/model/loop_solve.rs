@@ -175,7 +175,18 @@ impl Arm {
             theta_t -= step[0];
             theta_a -= step[1];
             if converged(size, previous_step) {
-                let state = self.static_state((theta_m, sin_m, cos_m), theta_t, theta_a);
+                // F_eff at the converged θa to first order in the last step: its error,
+                // ½ F'' step², is below 1e-20 relative once converged.
+                let f = f - df * step[1];
+                let state = LoopState {
+                    theta_m,
+                    theta_t,
+                    theta_a,
+                    f_eff: f,
+                    tip_acc: 0.0,
+                    gamma_coup: self.coupling_torque(theta_t, 0.0, f),
+                    gamma_a: self.attachment_torque(theta_t, 0.0),
+                };
                 if state.gamma_coup.is_finite() && state.f_eff.is_finite() {
                     return Ok(state);
                 }
@@ -184,22 +195,6 @@ impl Arm {
             previous_step = size;
         }
         Err(NoConvergence { theta_m })
-    }
-
-    /// The static quantities at a converged (θt, θa); `pose` is (θm, sin θm, cos θm).
-    fn static_state(&self, pose: (f64, f64, f64), theta_t: f64, theta_a: f64) -> LoopState {
-        let (theta_m, sin_m, cos_m) = pose;
-        let (s_a, c_a) = offset_sin_cos(sin_m, cos_m, theta_a - theta_m);
-        let (f, _) = self.spring.effective_force_sc(sin_m, cos_m, s_a, c_a);
-        LoopState {
-            theta_m,
-            theta_t,
-            theta_a,
-            f_eff: f,
-            tip_acc: 0.0,
-            gamma_coup: self.coupling_torque(theta_t, 0.0, f),
-            gamma_a: self.attachment_torque(theta_t, 0.0),
-        }
     }
 
     /// −∂θ̈t/∂θt at a loop state, motor clamped, loop included (implicit function theorem).
