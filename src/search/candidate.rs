@@ -7,17 +7,15 @@ use argmin::core::{CostFunction, Error as ArgminError};
 
 use crate::catalog::SpringPart;
 use crate::mechanism::{Limit, Mechanism, MechanismKind, SpringCount, SpringRating};
-use crate::model::angle::{offset_sin_cos, small_sin_cos};
-use crate::model::spring::anchor_distance;
-use crate::model::{Arm, Spring};
+use crate::model::Spring;
 
 use super::assess::{assess, check_springs};
 use super::context::{linspace, SearchContext};
 use super::nelder_mead::{minimise, simplex, Run};
-use super::objective::{Geometry, Objective, WeightedPayload};
+use super::objective::{Geometry, Objective};
 use super::refine::{polish, window_at, Polish, INFEASIBLE, PENALTY};
+use super::terms::{fill_rows, terms_into, terms_on, Term};
 use super::RankedDesign;
-use crate::platform::Platform;
 
 /// Why a candidate left the search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -90,25 +88,6 @@ pub struct ConvexPoint {
     pub width: f64,
     /// The limit that closes the window from above.
     pub binding: Limit,
-}
-
-/// What one pose × payload row of the convex stage needs that depends on l1 only (the
-/// deflection does not depend on l_s or e once Γcoup is left out of (7) and (8)).
-#[derive(Debug, Clone, Copy)]
-pub struct Term {
-    w: f64,
-    a_g_cos_t: f64,
-    a_f: f64,
-    cos_m: f64,
-    sin_m: f64,
-    sin_ma: f64,
-    sin_a: f64,
-    cos_a: f64,
-    /// θm, θa, |sin θt| and the arm's coefficients for β.
-    theta_m: f64,
-    theta_a: f64,
-    beta_t: f64,
-    c7: f64,
 }
 
 impl ConvexStage<'_, '_> {
@@ -188,79 +167,6 @@ impl ConvexStage<'_, '_> {
             })
             .fold(0.0, f64::max)
     }
-}
-
-/// The rows' l1-only terms on `grid`, one per pose × payload of `payloads` (the deflection of
-/// the link without the spring's pull, see [`ConvexStage`]).
-pub fn terms_on(
-    platform: &Platform,
-    payloads: &[WeightedPayload],
-    poses: &[[f64; 3]],
-    l1: f64,
-) -> Vec<Term> {
-    let mut out = Vec::with_capacity(poses.len() * payloads.len());
-    terms_into(platform, payloads, poses, l1, &mut out);
-    out
-}
-
-/// [`terms_on`] into `out` (cleared first); `poses` from [`crate::platform::PoseGrid::sin_cos_table`].
-pub fn terms_into(
-    platform: &Platform,
-    payloads: &[WeightedPayload],
-    poses: &[[f64; 3]],
-    l1: f64,
-    out: &mut Vec<Term>,
-) {
-    out.clear();
-    let spring = Spring::none(l1);
-    for pay in payloads {
-        let arm = Arm::new(&platform.link, platform.gravity, pay.mass, spring);
-        let lam = arm.lambda;
-        for &[th, sin_m, cos_m] in poses {
-            // θt = θm + δt, θa = θm + δa: their sin and cos from θm's (model::angle).
-            let mut dt = 0.0;
-            let mut ga = 0.0;
-            for _ in 0..3 {
-                ga = arm.b_g * offset_sin_cos(sin_m, cos_m, dt).1;
-                dt = arm.c8 * (lam - 2.0) * ga;
-            }
-            let (sin_t, cos_t) = offset_sin_cos(sin_m, cos_m, dt);
-            let da = -arm.c7 * ga;
-            let ta = th + da;
-            let (sin_a, cos_a) = offset_sin_cos(sin_m, cos_m, da);
-            out.push(Term {
-                w: pay.weight,
-                a_g_cos_t: arm.a_g * cos_t,
-                a_f: arm.a_f,
-                cos_m,
-                sin_m,
-                sin_ma: small_sin_cos(-da).0,
-                sin_a,
-                cos_a,
-                theta_m: th,
-                theta_a: ta,
-                beta_t: arm.a_g * sin_t.abs() * arm.c8 * (lam * lam - 3.0 * lam).abs(),
-                c7: arm.c7,
-            });
-        }
-    }
-}
-
-/// The affine residual rows r_k(e) = a_k + b_k e of the convex stage at (l1, l_s, x_A) with
-/// total stiffness `k`, from `terms` = [`terms_on`] at l1 (F_eff of MODEL.md (M2)).
-pub fn fill_rows(
-    terms: &[Term],
-    (l1, l_s, anchor_x): (f64, f64, f64),
-    k: f64,
-    rows: &mut Vec<(f64, f64)>,
-) {
-    rows.clear();
-    rows.extend(terms.iter().map(|t| {
-        let lever = l1 * t.sin_ma + l_s * t.cos_m - anchor_x * t.sin_m;
-        let d = anchor_distance(l1, l_s, anchor_x, t.sin_a, t.cos_a);
-        let f = t.a_f * k * lever;
-        (t.w * (t.a_g_cos_t - f), -t.w * f / d)
-    }));
 }
 
 /// min over e ∈ [lo, hi] of the objective of the rows: (argmin, value), e to 1e-13 of the

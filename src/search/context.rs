@@ -1,7 +1,7 @@
 //! What every candidate of one sweep shares: the problem and its evaluators.
 
-use super::candidate::{terms_on, Term};
 use super::objective::Evaluator;
+use super::terms::{terms_on, Term};
 use super::SearchProblem;
 use crate::platform::PoseGrid;
 

@@ -18,6 +18,7 @@ pub mod independent;
 pub mod nelder_mead;
 pub mod objective;
 pub mod refine;
+pub mod terms;
 pub mod tolerance;
 pub mod tuned;
 pub mod tuning;

@@ -18,8 +18,9 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::assess::{assess, check_springs};
-use super::candidate::{fill_rows, minimise_1d_to, terms_on, value_1d, Term};
+use super::candidate::{minimise_1d_to, value_1d};
 use super::objective::{rigid_rope_range, Evaluator, Objective, WeightedPayload};
+use super::terms::{fill_rows, terms_on, Term};
 use super::window::PreExtensionWindow;
 use crate::mechanism::{Mechanism, MechanismKind, RodLimits, SpringRating, Usage};
 use crate::platform::{Platform, PoseGrid};
