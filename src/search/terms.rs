@@ -28,8 +28,8 @@ pub struct Term {
     pub(super) c7: f64,
 }
 
-/// The rows' l1-only terms on `grid`, one per pose × payload of `payloads` (the deflection of
-/// the link without the spring's pull, see [`ConvexStage`]).
+/// The rows' l1-only terms at `poses`, one per pose × payload of `payloads` (the deflection of
+/// the link without the spring's pull, see [`super::candidate::ConvexStage`]).
 pub fn terms_on(
     platform: &Platform,
     payloads: &[WeightedPayload],
