@@ -1668,21 +1668,17 @@ fn validate_anchor_x(
     }
     if kind == MechanismKind::Direct {
         if let Some((ax, ay)) = anchor_on_link_path(link.length, poses, l_s, (x[0], x[1])) {
-            let key = if r.anchor_x_min_m.is_some() || r.anchor_x_max_m.is_some() {
-                "search.anchor_x_min_m"
-            } else {
-                "search.l_s_min_m"
-            };
             let msg = format!(
                 "the anchor bounds let A sit at ({ax:.3}, {ay:.3}) m, where the link sweeps \
                  (radius {length} m, θm {}° to {}°): the link would hit the anchor; move the \
                  anchor range (search.anchor_x_min_m/max_m, l_s_min_m/max_m) out of the pose range",
                 poses.from_deg, poses.to_deg
             );
-            let at = r.anchor_x_min_m.as_ref().or(r.anchor_x_max_m.as_ref());
-            return Err(match (key, at) {
-                ("search.anchor_x_min_m", Some(v)) => src.error_at(key, v, msg),
-                _ => src.error_at("search.l_s_min_m", &r.l_s_min_m, msg),
+            // Name the anchor-offset key the file sets, else the anchor height's.
+            return Err(match (&r.anchor_x_min_m, &r.anchor_x_max_m) {
+                (Some(v), _) => src.error_at("search.anchor_x_min_m", v, msg),
+                (None, Some(v)) => src.error_at("search.anchor_x_max_m", v, msg),
+                (None, None) => src.error_at("search.l_s_min_m", &r.l_s_min_m, msg),
             });
         }
     }
@@ -1690,7 +1686,7 @@ fn validate_anchor_x(
 }
 
 /// A point of the anchor box (x_A × l_s) inside the sector the link sweeps over the pose range
-/// (radius the link's length), if any: sampled along the box's edges and diagonals.
+/// (radius the link's length), if any: sampled on a 65 × 65 grid over the box.
 fn anchor_on_link_path(
     length: f64,
     poses: &PoseRange,

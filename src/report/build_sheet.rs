@@ -33,18 +33,15 @@ fn mm(x: f64) -> String {
     format!("{:.0} mm", x * 1e3)
 }
 
-/// The build sheet as Markdown.
-pub fn markdown(b: &BuildSheet) -> String {
-    if b.mechanism.kind == MechanismKind::Direct {
-        return direct_markdown(b);
-    }
+/// The sheet's title, what is built (`layout` follows the spring count) and the bill of
+/// materials up to the spring's row.
+fn opening(b: &BuildSheet, layout: &str) -> String {
     let m = &b.mechanism;
     let r = &m.rating;
     let part = &b.part;
-    let a = &b.adjustment;
     let mut s = format!("# Build sheet: {}\n\n", b.design);
     s += &format!(
-        "{} {} ×{} per side on {} side(s). As designed the worst residual is {:.3} N·m",
+        "{} {} ×{} per side on {} side(s){layout}. As designed the worst residual is {:.3} N·m",
         part.vendor, part.part_number, m.count.per_side, m.count.sides, b.nominal_residual_nm
     );
     match b.tuned {
@@ -84,6 +81,17 @@ pub fn markdown(b: &BuildSheet) -> String {
             None => "not in the catalog".into(),
         },
     );
+    s
+}
+
+/// The build sheet as Markdown.
+pub fn markdown(b: &BuildSheet) -> String {
+    if b.mechanism.kind == MechanismKind::Direct {
+        return direct_markdown(b);
+    }
+    let m = &b.mechanism;
+    let a = &b.adjustment;
+    let mut s = opening(b, "");
     s += &format!(
         "| wire rope, turnbuckle (±{} travel), rope guide{} | | | {} | | | | | |\n\n",
         mm(a.rope_range_m),
@@ -171,54 +179,16 @@ fn spring_lengths(b: &BuildSheet) -> String {
 /// (through its cable, if any); an eye bolt at A is the adjustment.
 fn direct_markdown(b: &BuildSheet) -> String {
     let m = &b.mechanism;
-    let r = &m.rating;
-    let part = &b.part;
     let a = &b.adjustment;
-    let mut s = format!("# Build sheet: {}\n\n", b.design);
-    s += &format!(
-        "{} {} ×{} per side on {} side(s), each spanning its anchor A and the attachment B \
-         directly (no rope, no guide). As designed the worst residual is {:.3} N·m",
-        part.vendor, part.part_number, m.count.per_side, m.count.sides, b.nominal_residual_nm
-    );
-    match b.tuned {
-        Some((t, robust)) => {
-            s += &format!(
-                "; built from stock springs and tuned as below, at most {t:.3} N·m over the \
-                 tolerance corners{}.\n\n",
-                if robust {
-                    ""
-                } else {
-                    " that can be tuned (some corners cannot: see the tune report)"
-                }
-            )
-        }
-        None => s += ".\n\n",
-    }
-    s += "## Bill of materials\n\n| item | vendor | part | qty | rate | initial tension | free length | price |\n|---|---|---|---|---|---|---|---|\n";
-    s += &format!(
-        "| extension spring | {} | {} | {} | {:.1} N/m | {:.2} N | {:.1} mm | {} |\n",
-        part.vendor,
-        part.part_number,
-        b.quantity,
-        r.rate,
-        r.initial_tension,
-        r.free_length * 1e3,
-        match &part.price {
-            Some(pr) => {
-                let packages = b.quantity.div_ceil(pr.quantity as usize);
-                format!(
-                    "{pr} × {packages} = USD {:.2} (dated {}: check it before ordering)",
-                    packages as f64 * pr.usd_per_package,
-                    pr.date
-                )
-            }
-            None => "not in the catalog".into(),
-        },
+    let mut s = opening(
+        b,
+        ", each spanning its anchor A and the attachment B directly (no rope, no guide)",
     );
     s += &format!(
-        "| anchor eye bolt (±{} travel along the spring){} | | | {} | | | | |\n\n",
+        "| anchor eye bolt (±{} travel along the spring){} | | | {} | | | | | |\n\n",
         mm(a.rope_range_m),
-        if b.cable_m > 0.0 {
+        // A cable under half a millimetre is no part to buy.
+        if b.cable_m >= 0.0005 {
             format!(", cable {} hook to anchor", mm(b.cable_m))
         } else {
             String::new()

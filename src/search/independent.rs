@@ -13,7 +13,6 @@ use super::context::SearchContext;
 use super::nelder_mead::{minimise, simplex, Run};
 use super::objective::{Evaluator, Geometry};
 use super::refine::{decode_geometry, encode_geometry, simplex_axes, INFEASIBLE};
-use super::tuned::geometry_of;
 use super::RankedDesign;
 use crate::catalog::SpringPart;
 use crate::mechanism::{Mechanism, Placement};
@@ -122,7 +121,7 @@ pub fn split(
         base: &base,
         evaluator: &ctx.coarse,
     };
-    let g = geometry_of(&base);
+    let g = Geometry::of(&base);
     // Starts: both springs alike, then the second spring's anchor at each corner of the bounds.
     let mut starts = vec![coarse.encode(&g, &g)];
     for l_s in [b.l_s.0, b.l_s.1] {

@@ -727,7 +727,7 @@ pub fn sweep(
         .take(problem.config.ideal_seeds)
         .map(|d| {
             let m = &d.mechanism;
-            (m.stiffness(), tuned::geometry_of(m))
+            (m.stiffness(), Geometry::of(m))
         })
         .collect();
     Ok(SweepResult {

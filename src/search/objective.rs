@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::mechanism::Mechanism;
 use crate::model::angle::offset_sin_cos;
 use crate::model::spring::anchor_distance;
 use crate::model::{Arm, NoConvergence, Spring};
@@ -43,6 +44,16 @@ pub struct Geometry {
 }
 
 impl Geometry {
+    /// The search variables of a mechanism (its first spring's, with independent geometry).
+    pub fn of(m: &Mechanism) -> Geometry {
+        Geometry {
+            l1: m.l1,
+            l_s: m.l_s,
+            anchor_x: m.anchor_x,
+            pre_extension: m.pre_extension,
+        }
+    }
+
     /// The model's spring of total stiffness `stiffness` at this geometry.
     pub fn spring(&self, stiffness: f64) -> Spring {
         Spring {

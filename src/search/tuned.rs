@@ -47,7 +47,7 @@ impl TunedCost<'_, '_> {
     }
 
     fn encode(&self, m: &Mechanism) -> Vec<f64> {
-        encode_geometry(self.ctx, &m.rating, (0.0, 0.0), &geometry_of(m))
+        encode_geometry(self.ctx, &m.rating, (0.0, 0.0), &Geometry::of(m))
     }
 }
 
@@ -124,19 +124,9 @@ pub fn retune(
     };
     let moved = minimise(cost, start, run)
         .and_then(|(p, _)| cost.decode(&p).0)
-        .and_then(|m| finish(ctx, part, m.count, geometry_of(&m)).ok());
+        .and_then(|m| finish(ctx, part, m.count, Geometry::of(&m)).ok());
     let mut d = moved.unwrap_or(design);
     let r = robustness(how.fine, &d.mechanism, &ctx.problem.tolerances);
     d.robustness = Some(r);
     d
-}
-
-/// The search variables of a mechanism.
-pub fn geometry_of(m: &Mechanism) -> Geometry {
-    Geometry {
-        l1: m.l1,
-        l_s: m.l_s,
-        anchor_x: m.anchor_x,
-        pre_extension: m.pre_extension,
-    }
 }
