@@ -16,15 +16,17 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use super::assess::{assess, check_springs};
+use super::assess::{assess, check_springs, Assessment};
 use super::candidate::{minimise_1d_to, value_1d};
-use super::objective::{rigid_rope_range, Evaluator, Objective, WeightedPayload};
+use super::objective::{
+    rigid_rope_range, rope_range_from, sin_range, Evaluator, Objective, WeightedPayload,
+};
 use super::terms::{fill_rows, row, terms_on, Term};
 use super::window::PreExtensionWindow;
 use crate::build::{
     built, AdjustedBuild, Adjustment, Deviation, Robustness, Setting, Tolerances, YieldSettings,
 };
-use crate::mechanism::{Mechanism, RodLimits};
+use crate::mechanism::{Mechanism, MechanismKind, RodLimits, SpringRating};
 use crate::platform::{Platform, PoseGrid};
 
 /// Room kept inside the rigid window when tuning (m): the link's deflection moves the rope's
@@ -58,9 +60,88 @@ fn argmin_1d(objective: Objective, rows: &[(f64, f64)], lo: f64, hi: f64) -> f64
     minimise_1d_to(objective, rows, lo, hi, 1e-7).0
 }
 
-/// One realisation at one guide setting: the build at the nominal rope setting, its window, and
-/// the e the rope reaches inside it.
-type Span = (Mechanism, PreExtensionWindow, f64, f64);
+/// `x.floor() as i64`, without the library call where the truncation decides it (|x| < 2⁵²:
+/// the integer part is exact, so one step down below zero gives the floor).
+fn floor_i64(x: f64) -> i64 {
+    if x.abs() < 4_503_599_627_370_496.0 {
+        let t = x as i64;
+        if t as f64 > x {
+            t - 1
+        } else {
+            t
+        }
+    } else {
+        x.floor() as i64
+    }
+}
+
+/// `x.ceil() as i64`, as [`floor_i64`].
+fn ceil_i64(x: f64) -> i64 {
+    if x.abs() < 4_503_599_627_370_496.0 {
+        let t = x as i64;
+        if (t as f64) < x {
+            t + 1
+        } else {
+            t
+        }
+    } else {
+        x.ceil() as i64
+    }
+}
+
+/// One realisation at one guide setting: e at the nominal rope setting, its window, and the e
+/// the rope reaches inside it.
+#[derive(Clone, Copy)]
+struct Span {
+    e0: f64,
+    w: PreExtensionWindow,
+    lo: f64,
+    hi: f64,
+}
+
+/// One realisation of a group, what [`built`] computes of it whatever the guide setting.
+struct Member {
+    /// The spring as delivered.
+    rating: SpringRating,
+    /// The rope offset c with the free length's error, before the guide (m).
+    c0: f64,
+    /// F_i/k_i of `rating` (m).
+    offset: f64,
+}
+
+/// The realisations of a group (same rate and positions): their shared geometry and each one.
+struct GroupBase {
+    /// l1 as built (m).
+    l1: f64,
+    /// l_s as built at the nominal guide setting (m).
+    l_s: f64,
+    /// The as-built l_s error that moves c with the guide (the rope kind; m).
+    over: Option<f64>,
+    /// K as built (N/m).
+    stiffness: f64,
+    members: Vec<Member>,
+}
+
+/// [`rigid_rope_range`], sin's extremes over the shifted pose range cached by φ (the same bits,
+/// the same extremes; φ stays 0 at every guide setting when the anchor is not offset).
+fn rigid_rope_range_cached(
+    l1: f64,
+    l_s: f64,
+    anchor_x: f64,
+    grid: &PoseGrid,
+    cache: &mut Option<(u64, (f64, f64))>,
+) -> (f64, f64) {
+    let phi = anchor_x.atan2(l_s);
+    let sines = match *cache {
+        Some((bits, v)) if bits == phi.to_bits() => v,
+        _ => {
+            let v = sin_range(grid.start + phi, grid.end + phi);
+            *cache = Some((phi.to_bits(), v));
+            v
+        }
+    };
+    rope_range_from(l1, l_s.hypot(anchor_x), sines)
+}
 
 /// What [`Adjuster::at_guide`] reuses from one guide setting to the next.
 #[derive(Default)]
@@ -71,6 +152,8 @@ struct Scratch {
     spans: Vec<Span>,
     /// The rows highest and lowest at the last optimum: their minimum bounds the next one.
     active: Option<(usize, usize)>,
+    /// sin's extremes over the pose range shifted by φ, and φ's bits.
+    sines: Option<(u64, (f64, f64))>,
 }
 
 /// min over e ∈ [lo, hi] of max(|a1 + b1 e|, |a2 + b2 e|): convex and piecewise linear, so the
@@ -291,6 +374,7 @@ impl<'a> Adjuster<'a> {
                     terms.len() - 1
                 }
             };
+            let base = self.group_base(m, devs, group);
             let mut seen = vec![false; (2 * ng + 1) as usize];
             let mut visit = |g: i64, out: &mut Vec<Option<ProxySetting>>| {
                 let idx = (g + ng) as usize;
@@ -300,7 +384,7 @@ impl<'a> Adjuster<'a> {
                 seen[idx] = true;
                 self.at_guide(
                     m,
-                    devs,
+                    &base,
                     group,
                     &terms[t].1,
                     g,
@@ -377,13 +461,43 @@ impl<'a> Adjuster<'a> {
         (out, short)
     }
 
-    /// One guide setting `g` for the realisations `group` of `devs` (same rate and positions):
-    /// updates each one's best in `out`. `scratch` holds the rows and the spans (buffers).
+    /// What the builds of `group` (realisations of `devs` with the same rate and positions)
+    /// share whatever the guide setting, and each one's own part: [`built`] at the nominal rope
+    /// setting with the guide left out, its operations in the same order (so the same bits).
+    fn group_base(&self, m: &Mechanism, devs: &[Deviation], group: &[usize]) -> GroupBase {
+        let d0 = &devs[group[0]];
+        let rate = d0.rating(&m.rating).rate;
+        GroupBase {
+            l1: m.l1 + d0.l1,
+            l_s: m.l_s + d0.l_s,
+            over: match m.kind {
+                MechanismKind::RopeOverGuide => Some(d0.l_s),
+                MechanismKind::Direct => None,
+            },
+            stiffness: m.count.total() as f64 * rate,
+            members: group
+                .iter()
+                .map(|&j| {
+                    let d = &devs[j];
+                    let rating = d.rating(&m.rating);
+                    Member {
+                        c0: m.rope_offset() - m.rating.free_length * d.free_length,
+                        offset: rating.tension_offset(),
+                        rating,
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// One guide setting `g` for the realisations `group` of `devs` (same rate and positions,
+    /// `base` their [`Adjuster::group_base`]): updates each one's best in `out`. `scratch` holds
+    /// the rows and the spans (buffers).
     #[allow(clippy::too_many_arguments)]
     fn at_guide(
         &self,
         m: &Mechanism,
-        devs: &[Deviation],
+        base: &GroupBase,
         group: &[usize],
         terms: &[Term],
         g: i64,
@@ -395,64 +509,67 @@ impl<'a> Adjuster<'a> {
             rows,
             spans,
             active,
+            sines,
         } = scratch;
         let adj = &self.adjustment;
         let nr = adj.rope_steps();
         let step = adj.rope_step_m;
         let guide_m = g as f64 * adj.guide_step_m;
+        // [`built`]'s l_s and c at this guide setting (MODEL.md (R3)).
+        let l_s = base.l_s + guide_m;
+        let over_guide = base.over.map_or(0.0, |o| o + guide_m);
         // Per realisation: e at the nominal rope setting, its window and the e the rope reaches.
         // The group's builds share l1, l_s and x_A, so their rope range.
-        let shared = built(m, &devs[group[0]], 0.0, guide_m);
-        let rope = rigid_rope_range(shared.l1, shared.l_s, shared.anchor_x, &self.poses);
+        let rope = rigid_rope_range_cached(base.l1, l_s, m.anchor_x, &self.poses, sines);
         spans.clear();
-        spans.extend(group.iter().map(|&j| {
-            let b = built(m, &devs[j], 0.0, guide_m);
-            let w = self.window_on(&b, rope);
-            let lo = w.lo.max(b.pre_extension - nr as f64 * step);
-            let hi = w.hi.min(b.pre_extension + nr as f64 * step);
-            (b, w, lo, hi)
+        spans.extend(base.members.iter().map(|b| {
+            let e0 = b.c0 - over_guide - 0.0 + b.offset;
+            let w =
+                PreExtensionWindow::new(&b.rating, &self.rod, m.kind, l_s, rope, (ROOM_M, ROOM_M));
+            let lo = w.lo.max(e0 - nr as f64 * step);
+            let hi = w.hi.min(e0 + nr as f64 * step);
+            Span { e0, w, lo, hi }
         }));
         for (&j, s) in group.iter().zip(spans.iter()) {
-            short[j] = short[j].min((s.2 - s.3).max(0.0));
+            short[j] = short[j].min((s.lo - s.hi).max(0.0));
         }
         let (ulo, uhi) = spans
             .iter()
-            .filter(|s| s.2 <= s.3)
+            .filter(|s| s.lo <= s.hi)
             .fold((f64::INFINITY, f64::NEG_INFINITY), |a, s| {
-                (a.0.min(s.1.lo), a.1.max(s.1.hi))
+                (a.0.min(s.w.lo), a.1.max(s.w.hi))
             });
         if ulo > uhi {
             return;
         }
+        let at = (base.l1, l_s, m.anchor_x);
         // Within the union of the windows (widened by 1 µm: the rope steps are taken to 1e-9 of
         // a step beyond it).
         if self.changes_nothing(
             terms,
             *active,
-            &shared,
+            (at, base.stiffness),
             (ulo - 1e-6, uhi + 1e-6),
             group,
             out,
         ) {
             return;
         }
-        let b0 = &spans[0].0;
-        let at = (b0.l1, b0.l_s, b0.anchor_x);
-        fill_rows(terms, at, b0.stiffness(), rows);
+        fill_rows(terms, at, base.stiffness, rows);
         // Convex in e: the argmin over the union of the windows, clamped to a realisation's
         // range, is that range's argmin.
         let e_opt = argmin_1d(self.objective, rows, ulo, uhi);
         *active = highest_and_lowest(rows, e_opt);
-        for (&j, (b, w, lo, hi)) in group.iter().zip(spans.iter()) {
+        for (&j, s) in group.iter().zip(spans.iter()) {
+            let Span { e0, w, lo, hi } = *s;
             if lo > hi {
                 continue;
             }
-            let e0 = b.pre_extension;
             // Rope steps i with e = e0 − i·step inside [lo, hi].
             let (i_lo, i_hi) = if step > 0.0 && nr > 0 {
                 (
-                    ((e0 - hi) / step - 1e-9).ceil() as i64,
-                    ((e0 - lo) / step + 1e-9).floor() as i64,
+                    ceil_i64((e0 - hi) / step - 1e-9),
+                    floor_i64((e0 - lo) / step + 1e-9),
                 )
             } else {
                 (0, 0)
@@ -464,8 +581,12 @@ impl<'a> Adjuster<'a> {
             let e_c = e_opt.clamp(w.lo, w.hi);
             let i_cont = if step > 0.0 { (e0 - e_c) / step } else { 0.0 };
             let mut best: Option<(f64, i64)> = None;
-            for i in [i_cont.floor() as i64, i_cont.ceil() as i64] {
+            for i in [floor_i64(i_cont), ceil_i64(i_cont)] {
                 let i = i.clamp(i_lo, i_hi);
+                // The same step twice has the same value, and is not taken again.
+                if best.is_some_and(|(_, bi)| bi == i) {
+                    continue;
+                }
                 let v = value_1d(self.objective, rows, e0 - i as f64 * step);
                 if best.is_none_or(|(bv, bi)| v < bv || (v == bv && i.abs() < bi.abs())) {
                     best = Some((v, i));
@@ -485,7 +606,7 @@ impl<'a> Adjuster<'a> {
         }
     }
 
-    /// Whether a guide setting whose builds of `group` share `shared`'s geometry and stiffness
+    /// Whether a guide setting whose builds of `group` share the geometry `at` and stiffness `k`
     /// cannot change their best settings in `out`, e within `window`: each one's value there is
     /// at least the minimum over the window of the two rows `pair` alone ([`pair_minimum`]), and
     /// a value must be below the best so far, or equal to it, to be taken. Only for the worst
@@ -495,7 +616,7 @@ impl<'a> Adjuster<'a> {
         &self,
         terms: &[Term],
         pair: Option<(usize, usize)>,
-        shared: &Mechanism,
+        (at, k): ((f64, f64, f64), f64),
         window: (f64, f64),
         group: &[usize],
         out: &[Option<ProxySetting>],
@@ -506,12 +627,24 @@ impl<'a> Adjuster<'a> {
         if self.objective != Objective::Max || group.iter().any(|&j| out[j].is_none()) {
             return false;
         }
-        let at = (shared.l1, shared.l_s, shared.anchor_x);
-        let k = shared.stiffness();
         let lb = pair_minimum(row(&terms[p], at, k), row(&terms[q], at, k), window);
         // Rounding: the bound is lowered far beyond the error of its few operations.
         let lb = lb - 1e-9 * lb.abs();
         group.iter().all(|&j| out[j].is_some_and(|s| lb > s.value))
+    }
+
+    /// The worst residual objective of the assessment `a` over this adjuster's payloads: the
+    /// same statics on the same poses as `self.full` scores, so the same value bit for bit
+    /// (w·max|Γ| is max w·|Γ|: rounding is monotone). `None` for the RMS objective (the
+    /// assessment keeps no sums of squares per payload) or a payload it lacks.
+    fn objective_of(&self, a: &Assessment) -> Option<f64> {
+        if self.objective != Objective::Max {
+            return None;
+        }
+        self.payloads.iter().try_fold(0.0f64, |worst, p| {
+            let r = a.residual_by_payload.iter().find(|r| r.mass_kg == p.mass)?;
+            Some(worst.max(p.weight * r.worst_residual_nm))
+        })
     }
 
     /// The flexible objective of `m` built with `d` and set to `s`; `None` if the statics fail.
@@ -604,12 +737,15 @@ impl<'a> Adjuster<'a> {
                 None => break,
             }
         }
-        let Some(v) = self.flexible(m, d, s, &self.full) else {
-            return none;
-        };
         let (r, g) = self.adjustment.lengths(s);
         let b = built(m, d, r, g);
         let Ok(a) = assess(self.platform, &self.poses, b.spring(), self.objective) else {
+            return none;
+        };
+        let Some(v) = self
+            .objective_of(&a)
+            .or_else(|| self.flexible(m, d, s, &self.full))
+        else {
             return none;
         };
         let check = check_springs(&self.rod, &b, &a);
@@ -751,6 +887,34 @@ pub fn yield_percent(
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
+
+    /// The inline floor and ceiling are the library's, casts included, wherever they round.
+    #[test]
+    fn floor_and_ceil_match_the_library() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let special = [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            -1e-300,
+            4_503_599_627_370_495.5,
+            -4_503_599_627_370_495.5,
+            4_503_599_627_370_497.0,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let random = (0..10_000).map(|_| (rng.random::<f64>() - 0.5) * 200.0);
+        for x in special.into_iter().chain(random) {
+            assert_eq!(floor_i64(x), x.floor() as i64, "{x}");
+            assert_eq!(ceil_i64(x), x.ceil() as i64, "{x}");
+        }
+    }
 
     /// The pair minimum is the minimum of the two rows' worst over the interval (against a dense
     /// scan), so every e of the interval scores at least it on any set of rows holding the two.

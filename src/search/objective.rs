@@ -186,8 +186,13 @@ impl Evaluator<'_> {
 /// between grid poses or not.
 pub(crate) fn rigid_rope_range(l1: f64, l_s: f64, anchor_x: f64, grid: &PoseGrid) -> (f64, f64) {
     let phi = anchor_x.atan2(l_s);
-    let r = l_s.hypot(anchor_x);
-    let (lo, hi) = sin_range(grid.start + phi, grid.end + phi);
+    let sines = sin_range(grid.start + phi, grid.end + phi);
+    rope_range_from(l1, l_s.hypot(anchor_x), sines)
+}
+
+/// [`rigid_rope_range`] from R = √(l_s² + x_A²) and sin(θ + φ)'s extremes (min, max) over the
+/// range (MODEL.md, (M1)).
+pub(crate) fn rope_range_from(l1: f64, r: f64, (lo, hi): (f64, f64)) -> (f64, f64) {
     let d = |s: f64| (l1 * l1 + r * r - 2.0 * l1 * r * s).max(0.0).sqrt();
     (d(hi), d(lo))
 }

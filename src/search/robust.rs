@@ -90,22 +90,31 @@ impl CappedCost for AdjustedCost<'_, '_> {
         // then the nominal design is a design in its own right and the build sheet's settings
         // are where tuning starts.
         let nominal = self.adjuster.proxy_nominal(&m);
-        // Every other payload of the design file re-tuned on its own, as built.
+        // The other payloads count up to twice the tuned one's residual: where they can be
+        // balanced about as well, the search prefers a geometry that does; where they cannot
+        // (a fixed guide and far-apart payloads), they do not pull it from the tuned optimum.
+        let main = worst.max(nominal);
+        let total = |others: f64, o_untunable: usize, o_short: f64| {
+            main.max(others.min(2.0 * main))
+                + UNTUNABLE * (untunable + o_untunable) as f64
+                + PENALTY * (short + o_short)
+                + penalty
+        };
+        // Every other payload of the design file re-tuned on its own, as built. The cost with
+        // the payloads so far is at most the whole (each term grows with them, and rounding
+        // keeps the order): once it reaches the cap, the rest cannot change the decision.
         let (mut others, mut o_untunable, mut o_short) = (0.0f64, 0, 0.0);
         for t in self.others {
+            let so_far = total(others, o_untunable, o_short);
+            if so_far >= cap {
+                return so_far;
+            }
             let (w, n, sh) = t.proxy_worst(&m, &[Deviation::default()]);
             others = others.max(w);
             o_untunable += n;
             o_short += sh;
         }
-        // The other payloads count up to twice the tuned one's residual: where they can be
-        // balanced about as well, the search prefers a geometry that does; where they cannot
-        // (a fixed guide and far-apart payloads), they do not pull it from the tuned optimum.
-        let main = worst.max(nominal);
-        main.max(others.min(2.0 * main))
-            + UNTUNABLE * (untunable + o_untunable) as f64
-            + PENALTY * (short + o_short)
-            + penalty
+        total(others, o_untunable, o_short)
     }
 }
 
