@@ -543,16 +543,7 @@ impl<'a> Adjuster<'a> {
             return;
         }
         let at = (base.l1, l_s, m.anchor_x);
-        // Within the union of the windows (widened by 1 µm: the rope steps are taken to 1e-9 of
-        // a step beyond it).
-        if self.changes_nothing(
-            terms,
-            *active,
-            (at, base.stiffness),
-            (ulo - 1e-6, uhi + 1e-6),
-            group,
-            out,
-        ) {
+        if self.changes_nothing(terms, *active, (at, base.stiffness), spans, group, out) {
             return;
         }
         fill_rows(terms, at, base.stiffness, rows);
@@ -607,30 +598,39 @@ impl<'a> Adjuster<'a> {
     }
 
     /// Whether a guide setting whose builds of `group` share the geometry `at` and stiffness `k`
-    /// cannot change their best settings in `out`, e within `window`: each one's value there is
-    /// at least the minimum over the window of the two rows `pair` alone ([`pair_minimum`]), and
-    /// a value must be below the best so far, or equal to it, to be taken. Only for the worst
-    /// residual, and once each has a setting (a realisation without one also records how far
-    /// it misses).
+    /// cannot change their best settings in `out`: each one's value there is at least the
+    /// minimum of the two rows `pair` alone ([`pair_minimum`]) over the e its rope reaches
+    /// (`spans`, widened by 1 µm: the rope steps are taken to 1e-9 of a step beyond it), and a
+    /// value must be below the best so far, or equal to it, to be taken. A build whose rope
+    /// reaches no e of its window takes nothing. Only for the worst residual, and once each
+    /// other has a setting (a realisation without one also records how far it misses).
     fn changes_nothing(
         &self,
         terms: &[Term],
         pair: Option<(usize, usize)>,
         (at, k): ((f64, f64, f64), f64),
-        window: (f64, f64),
+        spans: &[Span],
         group: &[usize],
         out: &[Option<ProxySetting>],
     ) -> bool {
         let Some((p, q)) = pair else {
             return false;
         };
-        if self.objective != Objective::Max || group.iter().any(|&j| out[j].is_none()) {
+        if self.objective != Objective::Max {
             return false;
         }
-        let lb = pair_minimum(row(&terms[p], at, k), row(&terms[q], at, k), window);
-        // Rounding: the bound is lowered far beyond the error of its few operations.
-        let lb = lb - 1e-9 * lb.abs();
-        group.iter().all(|&j| out[j].is_some_and(|s| lb > s.value))
+        let (rp, rq) = (row(&terms[p], at, k), row(&terms[q], at, k));
+        group.iter().zip(spans).all(|(&j, s)| {
+            if s.lo > s.hi {
+                return true;
+            }
+            let Some(best) = out[j] else {
+                return false;
+            };
+            let lb = pair_minimum(rp, rq, (s.lo - 1e-6, s.hi + 1e-6));
+            // Rounding: the bound is lowered far beyond the error of its few operations.
+            lb - 1e-9 * lb.abs() > best.value
+        })
     }
 
     /// The worst residual objective of the assessment `a` over this adjuster's payloads: the
