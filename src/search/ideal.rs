@@ -14,7 +14,7 @@ use super::capped::{minimise_capped, CappedCost};
 use super::context::{linspace, SearchContext};
 use super::convex::Residuals;
 use super::nelder_mead::{simplex, Run, Stage};
-use super::objective::{rigid_rope_range, rope_rigid, Evaluator, Geometry};
+use super::objective::{rigid_rope_range, rope_rigid, Evaluator, Geometry, HotPoses};
 use crate::model::spring::Group;
 use crate::model::Spring;
 
@@ -214,13 +214,21 @@ impl CostFunction for Problem<'_, '_> {
     }
 }
 
-impl CappedCost for Problem<'_, '_> {
+/// One Nelder–Mead run's cost: the problem's, with the worst poses of its recent points
+/// probed first ([`Evaluator::value_probed`]).
+struct Probed<'p, 'c, 'a> {
+    problem: &'p Problem<'c, 'a>,
+    hot: HotPoses,
+}
+
+impl CappedCost for Probed<'_, '_, '_> {
     fn cost_capped(&self, p: &[f64], cap: f64) -> f64 {
-        let (spring, penalty) = self.decode(p);
+        let (spring, penalty) = self.problem.decode(p);
         // A failed solve costs 1e6 + penalty, at least any cap up to 1e6.
         let cap = if cap <= 1e6 { cap } else { f64::INFINITY };
-        self.evaluator
-            .value_capped(spring, penalty, cap)
+        self.problem
+            .evaluator
+            .value_probed(spring, penalty, cap, &self.hot)
             .unwrap_or(1e6 + penalty)
     }
 }
@@ -423,7 +431,11 @@ fn nelder_mead(problem: &Problem, p0: &[f64], scale: f64) -> Option<(Vec<f64>, f
         stage: Stage::Ideal,
     };
     // A failed run is counted in the sweep's summary; the caller keeps its best point.
-    minimise_capped(problem, start, run, &problem.ctx.polish)
+    let probed = Probed {
+        problem,
+        hot: HotPoses::default(),
+    };
+    minimise_capped(&probed, start, run, &problem.ctx.polish)
         .ok()
         .map(|m| (m.param, m.cost))
 }

@@ -180,6 +180,117 @@ impl Evaluator<'_> {
     }
 }
 
+/// How many worst poses [`Evaluator::value_probed`] remembers.
+const HOT_POSES: usize = 3;
+
+/// A pose × payload that was the worst of a recent evaluation, with the deflection found there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct HotPose {
+    payload: usize,
+    pose: usize,
+    /// (θt − θm, θa − θm) at that pose (rad): the probe's warm start.
+    offset: (f64, f64),
+}
+
+/// The worst poses of one minimisation's recent evaluations, most recent first: where a nearby
+/// trial point most likely reaches its cap (a max objective's worst pose moves little between
+/// the points of one Nelder–Mead run).
+#[derive(Debug, Default)]
+pub(crate) struct HotPoses(std::cell::RefCell<Vec<HotPose>>);
+
+impl HotPoses {
+    fn remember(&self, hot: HotPose) {
+        let mut v = self.0.borrow_mut();
+        if let Some(i) = v
+            .iter()
+            .position(|h| h.payload == hot.payload && h.pose == hot.pose)
+        {
+            v.remove(i);
+        }
+        v.insert(0, hot);
+        v.truncate(HOT_POSES);
+    }
+
+    fn get(&self, i: usize) -> Option<HotPose> {
+        self.0.borrow().get(i).copied()
+    }
+
+    fn promote(&self, i: usize) {
+        self.0.borrow_mut()[..=i].rotate_right(1);
+    }
+}
+
+impl Evaluator<'_> {
+    /// [`Evaluator::value_capped`], first probing the poses `hot` holds: when a probe alone
+    /// shows the value reaches `cap`, that probe's value is returned (at least `cap`, and at
+    /// most the exact value). A probe is solved warm-started from its own pose's deflection
+    /// instead of the previous pose's, so its Γcoup may differ from the sweep's in the last
+    /// digits; it decides only when it clears `cap` by 1e-9 of the torques it is made of,
+    /// far above that difference (and above Newton's tolerance, `NEWTON_TOL`). Otherwise the
+    /// sweep runs as in `value_capped`, exactly the same values, and its worst pose is
+    /// remembered in `hot`.
+    pub(crate) fn value_probed(
+        &self,
+        spring: Spring,
+        penalty: f64,
+        cap: f64,
+        hot: &HotPoses,
+    ) -> Result<f64, NoConvergence> {
+        if self.objective != Objective::Max {
+            return self.score(spring).map(|s| s.value + penalty);
+        }
+        if cap.is_finite() {
+            let mut i = 0;
+            while let Some(h) = hot.get(i) {
+                if let Some(v) = self.probe(spring, penalty, cap, h) {
+                    hot.promote(i);
+                    return Ok(v);
+                }
+                i += 1;
+            }
+        }
+        let mut worst: f64 = 0.0;
+        let mut at: Option<HotPose> = None;
+        for (payload, p) in self.payloads.iter().enumerate() {
+            let arm = self.arm(p.mass, spring);
+            let mut pose = 0;
+            let reached = arm.for_each_static_until(&self.poses, |s, &[theta_m, ..]| {
+                let r = (p.weight * s.gamma_coup).abs();
+                if r > worst || at.is_none() {
+                    worst = worst.max(r);
+                    at = Some(HotPose {
+                        payload,
+                        pose,
+                        offset: (s.theta_t - theta_m, s.theta_a - theta_m),
+                    });
+                }
+                pose += 1;
+                worst + penalty >= cap
+            })?;
+            if reached {
+                break;
+            }
+        }
+        if let Some(h) = at {
+            hot.remember(h);
+        }
+        Ok(worst + penalty)
+    }
+
+    /// The value at the hot pose `h` plus `penalty` when it clears `cap` by the margin of
+    /// [`Evaluator::value_probed`].
+    fn probe(&self, spring: Spring, penalty: f64, cap: f64, h: HotPose) -> Option<f64> {
+        let p = self.payloads.get(h.payload)?;
+        let pose = *self.poses.get(h.pose)?;
+        let arm = self.arm(p.mass, spring);
+        let guess = (pose[0] + h.offset.0, pose[0] + h.offset.1);
+        let s = arm.solve_static_at(pose, Some(guess)).ok()?;
+        let v = (p.weight * s.gamma_coup).abs() + penalty;
+        let scale = p.weight * (arm.a_g.abs() + (arm.a_f * s.f_eff).abs()) + penalty.abs();
+        (v >= cap + 1e-9 * scale).then_some(v)
+    }
+}
+
 /// |AB| range over the whole continuous pose range of `grid` for a rigid link (θa = θm), A at
 /// (x_A, l_s): d² = l1² + R² − 2 l1 R sin(θ + φ) with R = √(l_s² + x_A²), φ = atan2(x_A, l_s)
 /// (MODEL.md, (M1)), so the extremes sit where sin(θ + φ) is largest and smallest on the range,
@@ -266,6 +377,79 @@ mod tests {
         let crit = rope_critical_poses(l_s, x, grid.start, grid.end);
         assert_eq!(crit.len(), 1);
         assert!((rope_rigid(l1, l_s, x, crit[0]) - lo).abs() < 1e-12);
+    }
+
+    /// The paper's link and payloads (MODEL.md, Table 1), all weighted.
+    fn cambera() -> Platform {
+        use crate::platform::{IdentifiedMasses, Link, Motor, Payload};
+        let m = IdentifiedMasses {
+            m_la1: 0.117,
+            m_la2: 0.032,
+            m_lg1: 0.137,
+            m_lg2: 0.080,
+            l1_ref: 0.250,
+        };
+        Platform {
+            link: Link::identified(2.02, 841.78, 0.27, m),
+            motor: Motor {
+                gear_ratio: 100.0,
+                torque_constant: 7.4e-3,
+                inertia: 6.19,
+                viscous_friction: 2.16,
+                static_friction: 18.18,
+                peak_torque: 157.0,
+                continuous_torque: 108.0,
+            },
+            payloads: [1.83, 2.13, 2.43]
+                .into_iter()
+                .map(|mass| Payload {
+                    mass,
+                    tuned: mass == 2.13,
+                    weight: 1.0,
+                })
+                .collect(),
+            gravity: 9.81,
+        }
+    }
+
+    #[test]
+    fn probed_values_are_the_capped_values_below_the_cap_and_at_least_it_above() {
+        let platform = cambera();
+        let grid = PoseGrid::from_degrees(90.0, 270.0, 5.0);
+        let ev = Evaluator::new(&platform, grid, Objective::Max);
+        let hot = HotPoses::default();
+        let (mut probed, mut below) = (0, 0);
+        // A walk through designs near the paper's, as a Nelder–Mead run makes.
+        for i in 0..400 {
+            let t = i as f64;
+            let g = Geometry {
+                l1: 0.25 + 0.02 * (0.37 * t).sin(),
+                l_s: 0.30 + 0.02 * (0.23 * t).cos(),
+                anchor_x: 0.0,
+                pre_extension: 0.01 * (0.11 * t).sin(),
+            };
+            let spring = g.spring(600.0 + 20.0 * (0.05 * t).cos());
+            let exact = ev.score(spring).unwrap().value + 0.5;
+            // Caps on both sides of the value, some very close to it.
+            for cap in [
+                exact * 0.5,
+                exact * (1.0 - 1e-12),
+                exact * 1.5,
+                f64::INFINITY,
+            ] {
+                let v = ev.value_probed(spring, 0.5, cap, &hot).unwrap();
+                let capped = ev.value_capped(spring, 0.5, cap).unwrap();
+                if exact < cap {
+                    assert_eq!(v.to_bits(), exact.to_bits(), "{i} {cap}");
+                    below += 1;
+                } else {
+                    assert!(v >= cap && v <= exact * (1.0 + 1e-12), "{i} {cap} {v}");
+                    probed += usize::from(v != capped);
+                }
+            }
+        }
+        // The probes decided some of the points above the cap.
+        assert!(probed > 0 && below > 0, "{probed} {below}");
     }
 
     #[test]

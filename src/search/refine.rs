@@ -10,7 +10,7 @@ use crate::spring_life::ForceBound;
 use super::capped::{minimise_capped, CappedCost};
 use super::context::SearchContext;
 use super::nelder_mead::{simplex, Failure, Minimum, Run, Stage};
-use super::objective::{rigid_rope_range, Evaluator, Geometry};
+use super::objective::{rigid_rope_range, Evaluator, Geometry, HotPoses};
 use super::window::{PointGeometry, PreExtensionWindow};
 
 /// Added to the cost of points outside the bounds, per metre (or unit of s) outside (N·m).
@@ -107,6 +107,8 @@ struct Problem<'c, 'a> {
     room: (f64, f64),
     /// What this run minimises: the coarse or the full grid.
     evaluator: &'c Evaluator<'a>,
+    /// The worst poses of its recent points, probed first.
+    hot: &'c HotPoses,
 }
 
 /// Nelder–Mead parameters [l1, l_s, s] (or [l1, l_s, x_A, s] when the anchor's offset is
@@ -247,7 +249,7 @@ impl CappedCost for Problem<'_, '_> {
             f64::INFINITY
         };
         self.evaluator
-            .value_capped(g.spring(self.stiffness), penalty, cap)
+            .value_probed(g.spring(self.stiffness), penalty, cap, self.hot)
             .unwrap_or(INFEASIBLE + penalty)
     }
 }
@@ -276,6 +278,7 @@ pub(crate) fn polish(
     start: Geometry,
     how: &Polish,
 ) -> Option<Refinement> {
+    let hot = HotPoses::default();
     let problem = Problem {
         ctx,
         rating: *rating,
@@ -283,6 +286,7 @@ pub(crate) fn polish(
         stiffness,
         room: how.room,
         evaluator: how.evaluator,
+        hot: &hot,
     };
     let mut p = problem.encode(&start);
     let mut value = problem.cost(&p).ok()?;
