@@ -68,18 +68,7 @@ impl ConvexStage<'_, '_> {
         )
     }
 
-    /// The convex stage at (l1, l_s, x_A), with `terms` = `self.terms(l1)`.
-    pub(crate) fn solve(
-        &self,
-        at: (f64, f64, f64),
-        terms: &[Term],
-        rows: &mut Vec<(f64, f64)>,
-    ) -> ConvexPoint {
-        let w = window_at(self.ctx, &self.rating, self.strength, at, (0.0, 0.0));
-        self.solve_in(w, at, terms, rows)
-    }
-
-    /// [`ConvexStage::solve`] in the window `w` of (l1, l_s, x_A).
+    /// The convex stage at (l1, l_s, x_A) in its window `w`, with `terms` = `self.terms(l1)`.
     pub(crate) fn solve_in(
         &self,
         w: PreExtensionWindow,
@@ -113,6 +102,11 @@ impl ConvexStage<'_, '_> {
             static SCRATCH: std::cell::RefCell<Buffers> =
                 const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
         }
+        let w = window_at(self.ctx, &self.rating, self.strength, at, (0.0, 0.0));
+        if !w.is_open() {
+            // The terms are not needed: solve_in's answer without them.
+            return self.solve_in(w, at, &[], &mut Vec::new());
+        }
         SCRATCH.with_borrow_mut(|(terms, rows)| {
             terms_into(
                 self.ctx.problem.platform,
@@ -121,7 +115,7 @@ impl ConvexStage<'_, '_> {
                 at.0,
                 terms,
             );
-            self.solve(at, terms, rows)
+            self.solve_in(w, at, terms, rows)
         })
     }
 

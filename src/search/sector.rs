@@ -15,6 +15,9 @@ pub struct SweptSector {
     pub from: f64,
     /// Its last pose (rad), ≥ `from`.
     pub to: f64,
+    /// The straight edges' far ends, see [`SweptSector::edges`]: computed once (the search
+    /// asks for the distance at every point it tries).
+    ends: [(f64, f64); 2],
 }
 
 /// The distance from p to the segment from O to q.
@@ -31,7 +34,16 @@ fn to_segment(p: (f64, f64), q: (f64, f64)) -> f64 {
 impl SweptSector {
     /// The sector of a link of length `radius` over poses `from`..`to` (rad).
     pub fn new(radius: f64, from: f64, to: f64) -> SweptSector {
-        SweptSector { radius, from, to }
+        let ends = [
+            (radius * from.cos(), radius * from.sin()),
+            (radius * to.cos(), radius * to.sin()),
+        ];
+        SweptSector {
+            radius,
+            from,
+            to,
+            ends,
+        }
     }
 
     fn full_turn(&self) -> bool {
@@ -56,11 +68,7 @@ impl SweptSector {
 
     /// The sector's straight edges: the link at its first and last pose.
     fn edges(&self) -> [(f64, f64); 2] {
-        let r = self.radius;
-        [
-            (r * self.from.cos(), r * self.from.sin()),
-            (r * self.to.cos(), r * self.to.sin()),
-        ]
+        self.ends
     }
 
     /// The signed distance of p = (x, y) from the sector's boundary (m): positive outside (the
