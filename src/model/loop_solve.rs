@@ -161,9 +161,23 @@ impl Arm {
     /// [`Arm::solve_static`] at the pose [θm, sin θm, cos θm].
     pub fn solve_static_at(
         &self,
-        [theta_m, sin_m, cos_m]: [f64; 3],
+        pose: [f64; 3],
         guess: Option<(f64, f64)>,
     ) -> Result<LoopState, NoConvergence> {
+        self.solve_static_from(pose, guess, 0.0).map(|(s, _)| s)
+    }
+
+    /// [`Arm::solve_static_at`], which may also stop after its first Newton step, of size s,
+    /// when `one_step`·s² is a hundred times below [`NEWTON_TOL`]: `one_step` bounds the
+    /// quadratic convergence constant C (e_{k+1} ≤ C e_k²), so the error left is below that.
+    /// With `one_step` = 0 it is exactly [`Arm::solve_static_at`]. Also gives C as measured
+    /// by the last two steps when they were above rounding.
+    pub(crate) fn solve_static_from(
+        &self,
+        [theta_m, sin_m, cos_m]: [f64; 3],
+        guess: Option<(f64, f64)>,
+        one_step: f64,
+    ) -> Result<(LoopState, Option<f64>), NoConvergence> {
         let (mut theta_t, mut theta_a) = guess.unwrap_or((theta_m, theta_m));
         let c_gc = self.b_g + 2.0 * self.a_g; // ∂(Γa + 2Γcoup)/∂cos θt at θ̈t = 0
         let mut previous_step = f64::INFINITY;
@@ -198,7 +212,10 @@ impl Arm {
             }
             theta_t -= step[0];
             theta_a -= step[1];
-            if converged(size, previous_step) {
+            let first = !previous_step.is_finite();
+            if converged(size, previous_step)
+                || (first && one_step > 0.0 && one_step * size * size < 1e-2 * NEWTON_TOL)
+            {
                 // F_eff at the converged θa to first order in the last step: its error,
                 // ½ F'' step², is below 1e-20 relative once converged.
                 let f = f - df * step[1];
@@ -215,7 +232,9 @@ impl Arm {
                     gamma_a: self.attachment_torque_cos(cos_t, 0.0),
                 };
                 if state.gamma_coup.is_finite() && state.f_eff.is_finite() {
-                    return Ok(state);
+                    let c =
+                        (!first && size > 1e-14).then(|| size / (previous_step * previous_step));
+                    return Ok((state, c));
                 }
                 break;
             }

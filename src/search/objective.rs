@@ -227,8 +227,9 @@ impl Evaluator<'_> {
     /// instead of the previous pose's, so its Γcoup may differ from the sweep's in the last
     /// digits; it decides only when it clears `cap` by 1e-9 of the torques it is made of,
     /// far above that difference (and above Newton's tolerance, `NEWTON_TOL`). Otherwise the
-    /// sweep runs as in `value_capped`, exactly the same values, and its worst pose is
-    /// remembered in `hot`.
+    /// sweep runs as in `value_capped`, with the sharper warm starts of
+    /// [`Arm::for_each_static_predicted`] (the same states to Newton's tolerance), and its worst
+    /// pose is remembered in `hot`.
     pub(crate) fn value_probed(
         &self,
         spring: Spring,
@@ -254,7 +255,7 @@ impl Evaluator<'_> {
         for (payload, p) in self.payloads.iter().enumerate() {
             let arm = self.arm(p.mass, spring);
             let mut pose = 0;
-            let reached = arm.for_each_static_until(&self.poses, |s, &[theta_m, ..]| {
+            let reached = arm.for_each_static_predicted(&self.poses, |s, &[theta_m, ..]| {
                 let r = (p.weight * s.gamma_coup).abs();
                 if r > worst || at.is_none() {
                     worst = worst.max(r);
@@ -433,16 +434,17 @@ mod tests {
             // Caps on both sides of the value, some very close to it.
             for cap in [
                 exact * 0.5,
-                exact * (1.0 - 1e-12),
+                exact * (1.0 - 1e-10),
                 exact * 1.5,
                 f64::INFINITY,
             ] {
                 let v = ev.value_probed(spring, 0.5, cap, &hot).unwrap();
                 let capped = ev.value_capped(spring, 0.5, cap).unwrap();
-                if exact < cap {
-                    assert_eq!(v.to_bits(), exact.to_bits(), "{i} {cap}");
+                // The sweep's warm starts are sharper than score's (Newton's tolerance apart).
+                if exact < cap * (1.0 - 1e-11) {
+                    assert!((v - exact).abs() <= 1e-12 * exact, "{i} {cap} {v} {exact}");
                     below += 1;
-                } else {
+                } else if exact >= cap * (1.0 + 1e-11) {
                     assert!(v >= cap && v <= exact * (1.0 + 1e-12), "{i} {cap} {v}");
                     probed += usize::from(v != capped);
                 }
