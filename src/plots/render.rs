@@ -1,6 +1,7 @@
 //! One drawing routine, two backends: every figure is drawn once into an RGB buffer (PNG) and
 //! once into an SVG string, in memory, then written by the caller (temp file, rename).
 
+use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::ImageEncoder;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -43,7 +44,9 @@ pub(crate) fn render(fig: &impl Figure) -> Result<Rendered, Error> {
         root.present().map_err(drawing_failed)?;
     }
     let mut png = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut png)
+    // The fast deflate with one fixed filter: the adaptive filter (the encoder's default) tries
+    // all five filters on every row, most of the encoding's cost, for files 3–9 % smaller.
+    PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::Paeth)
         .write_image(&rgb, w, h, image::ColorType::Rgb8)
         .map_err(drawing_failed)?;
 
