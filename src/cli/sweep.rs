@@ -145,26 +145,36 @@ pub(super) fn run(args: &SweepArgs) -> Result<i32, Error> {
         }
         other => other?,
     };
-    let outputs = render_sweep(&study, &report)?;
+    // Each file is written (temp file, fsync, rename) on its own thread as soon as it is
+    // rendered: the writes' waits overlap the drawing of the plots.
+    let outputs = std::thread::scope(|scope| {
+        let (files, written) = std::sync::mpsc::channel::<(String, Vec<u8>)>();
+        let writer = scope.spawn(|| {
+            for (name, bytes) in written {
+                out.write(&name, &bytes)?;
+            }
+            Ok::<(), Error>(())
+        });
+        let emit = move |name: String, bytes: Vec<u8>| {
+            // A failed write ends the writer; its error is reported below.
+            let _ = files.send((name, bytes));
+        };
+        let outputs = render_sweep(&study, &report, &emit);
+        drop(emit);
+        let wrote = writer
+            .join()
+            .unwrap_or_else(|_| Err(Error::internal("the file writer panicked")));
+        let outputs = outputs?;
+        wrote.map(|()| outputs)
+    })?;
     if let Some(w) = report.sheet.as_ref().and_then(build_sheet::stress_warning) {
         eprintln!("warning: {w}");
     }
-    for (name, bytes) in &outputs.files {
-        out.write(name, bytes)?;
-    }
-    let text = |name: &str| {
-        outputs
-            .files
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, b)| String::from_utf8_lossy(b).into_owned())
-            .unwrap_or_default()
-    };
     match args.format {
         SweepFormat::Table if args.wide => print_stdout(&outputs.wide_table),
         SweepFormat::Table => print_stdout(&outputs.table),
-        SweepFormat::Json => print_stdout(&text("ranked.json")),
-        SweepFormat::Csv => print_stdout(&text("ranked.csv")),
+        SweepFormat::Json => print_stdout(&outputs.ranked_json),
+        SweepFormat::Csv => print_stdout(&outputs.ranked_csv),
     }
     let r = &report.result;
     if r.designs.is_empty() {

@@ -242,20 +242,32 @@ pub fn goodman_plot(name: &str, f: &RankedFile) -> Option<GoodmanPlot> {
     })
 }
 
-/// Everything a sweep writes, rendered in memory: (file name, bytes), in the order to write
-/// them (report.md and report.html last, so that they never name a plot that is not there yet).
+/// What a sweep prints, beside the files it hands out (see [`render_sweep`]).
 pub struct SweepOutputs {
-    /// `ranked.json`, `ranked.csv`, the plots (PNG and SVG), `build_sheet.md`, `report.md`,
-    /// `report.html`.
-    pub files: Vec<(String, Vec<u8>)>,
+    /// `ranked.json`, for `--format json`.
+    pub ranked_json: String,
+    /// `ranked.csv`, for `--format csv`.
+    pub ranked_csv: String,
     /// The table for stdout: the columns a user decides by.
     pub table: String,
     /// The table with every column (`--wide`).
     pub wide_table: String,
 }
 
-/// Render a sweep's outputs; plots only with `study.output.plots`.
-pub fn render_sweep(study: &Study, report: &SweepReport) -> Result<SweepOutputs, Error> {
+/// Where [`render_sweep`] hands each file, (name, bytes), as soon as it is rendered.
+pub type Emit<'e> = dyn Fn(String, Vec<u8>) + Sync + 'e;
+
+/// Render a sweep's outputs, plots only with `study.output.plots`, and hand each file to `emit`
+/// as soon as it is ready, so that the caller can write it while the rest is drawn: first
+/// `ranked.json`, `ranked.csv` and the build sheet, then each plot's PNG and SVG as it is
+/// drawn (in any order), and `report.md` and `report.html` after every other file (so that
+/// they never name a plot that is not there yet). On an error some files may have been handed
+/// out already.
+pub fn render_sweep(
+    study: &Study,
+    report: &SweepReport,
+    emit: &Emit,
+) -> Result<SweepOutputs, Error> {
     let file = RankedFile::new(study, report);
     // Each figure is drawn on its own (rayon), in the order they are listed.
     type Draw<'d> = Box<dyn FnOnce() -> Result<Rendered, Error> + Send + 'd>;
@@ -339,43 +351,53 @@ pub fn render_sweep(study: &Study, report: &SweepReport) -> Result<SweepOutputs,
         )),
         _ => {}
     }
-    let plots: Vec<(&str, String, Rendered)> = jobs
-        .into_par_iter()
-        .map(|(stem, title, draw)| draw().map(|r| (stem, title, r)))
-        .collect::<Result<_, Error>>()?;
+    // The other files are rendered while the plots are drawn; each plot is handed out as soon
+    // as it is drawn, its SVG kept for report.html.
+    let (plots, early) = rayon::join(
+        || {
+            jobs.into_par_iter()
+                .map(|(stem, title, draw)| {
+                    let Rendered { png, svg } = draw()?;
+                    emit(format!("{stem}.png"), png);
+                    emit(format!("{stem}.svg"), svg.clone().into_bytes());
+                    Ok((stem, title, svg))
+                })
+                .collect::<Result<Vec<(&str, String, String)>, Error>>()
+        },
+        || -> Result<_, Error> {
+            let json = to_json(&file)? + "\n";
+            emit("ranked.json".into(), json.clone().into_bytes());
+            let csv = ranked_csv(&file)?;
+            emit("ranked.csv".into(), csv.clone().into_bytes());
+            let sheet = report.sheet.as_ref().map(build_sheet::markdown);
+            if let (Some(md), Some(b)) = (&sheet, &report.sheet) {
+                emit("build_sheet.md".into(), md.clone().into_bytes());
+                emit(
+                    "build_sheet.json".into(),
+                    (to_json(&build_sheet::json(b))? + "\n").into_bytes(),
+                );
+            }
+            Ok((json, csv, sheet))
+        },
+    );
+    let (plots, (ranked_json, ranked_csv, sheet)) = (plots?, early?);
     let summary = run_summary(report, &not_drawn);
     let refs: Vec<(&str, String)> = plots
         .iter()
         .map(|(stem, title, _)| (title.as_str(), format!("{stem}.png")))
         .collect();
-    let mut files = vec![
-        (
-            "ranked.json".to_string(),
-            (to_json(&file)? + "\n").into_bytes(),
-        ),
-        ("ranked.csv".to_string(), ranked_csv(&file)?.into_bytes()),
-    ];
-    for (stem, _, r) in &plots {
-        files.push((format!("{stem}.png"), r.png.clone()));
-        files.push((format!("{stem}.svg"), r.svg.clone().into_bytes()));
-    }
-    let sheet = report.sheet.as_ref().map(build_sheet::markdown);
-    if let (Some(md), Some(b)) = (&sheet, &report.sheet) {
-        files.push(("build_sheet.md".to_string(), md.clone().into_bytes()));
-        files.push((
-            "build_sheet.json".to_string(),
-            (to_json(&build_sheet::json(b))? + "\n").into_bytes(),
-        ));
-    }
-    files.push((
-        "report.md".to_string(),
+    emit(
+        "report.md".into(),
         markdown(study, &file, &refs, &summary).into_bytes(),
-    ));
-    let figures = Figure::all(&plots);
-    files.push((
-        "report.html".to_string(),
+    );
+    let figures: Vec<Figure> = plots
+        .iter()
+        .map(|(stem, title, svg)| Figure { stem, title, svg })
+        .collect();
+    emit(
+        "report.html".into(),
         sweep_html(study, &file, &figures, sheet.as_deref(), &summary).into_bytes(),
-    ));
+    );
     let with_summary = |mut table: String| {
         for line in &summary {
             table += &wrap(line, NARROW_WIDTH);
@@ -383,7 +405,8 @@ pub fn render_sweep(study: &Study, report: &SweepReport) -> Result<SweepOutputs,
         table
     };
     Ok(SweepOutputs {
-        files,
+        ranked_json,
+        ranked_csv,
         table: with_summary(ranked_table(&file, false)),
         wide_table: with_summary(ranked_table(&file, true)),
     })
