@@ -3,9 +3,10 @@
 //! (deflection included) and over every sample of every move of the dynamic check, with where
 //! it occurs. Computed from plain data: the platform, the pose grid, the moves, a mechanism.
 
+use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::dynamics::{run_move, DynamicSetup, Move};
+use crate::dynamics::{run_move, CheckError, DynamicSetup, Move, MoveRun};
 use crate::mechanism::{Compensator, Mechanism, MechanismKind};
 use crate::model::{Arm, LoopState, Spring};
 use crate::platform::geometry::{Beam, Material};
@@ -201,7 +202,26 @@ pub fn sizing_loads(
             at_b.offer(st.s.gamma_a.abs() * c / i, &st.at);
         }
     };
-    for p in &platform.payloads {
+    // The simulations of every payload and move at once (rayon), visited below in order.
+    let runs: Vec<Vec<Result<MoveRun, CheckError>>> = platform
+        .payloads
+        .par_iter()
+        .map(|p| {
+            let payload = Payload {
+                mass: p.mass,
+                tuned: p.tuned,
+                weight: p.weight,
+            };
+            // The ropes' combined spring: the series is all the loads need (the dynamic check
+            // of the mechanism's own ratings is not repeated here).
+            let compensator = Compensator::Ideal(spring);
+            moves
+                .par_iter()
+                .map(|mv| run_move(setup, &compensator, &payload, mv))
+                .collect()
+        })
+        .collect();
+    for (p, runs) in platform.payloads.iter().zip(runs) {
         let arm = Arm::new(&platform.link, platform.gravity, p.mass, spring);
         let mut states = Vec::with_capacity(grid.len());
         if arm.for_each_static(grid, |s| states.push(*s)).is_err() {
@@ -223,16 +243,8 @@ pub fn sizing_loads(
                 },
             );
         }
-        for (k, mv) in moves.iter().enumerate() {
-            let payload = Payload {
-                mass: p.mass,
-                tuned: p.tuned,
-                weight: p.weight,
-            };
-            // The ropes' combined spring: the series is all the loads need (the dynamic check
-            // of the mechanism's own ratings is not repeated here).
-            let compensator = Compensator::Ideal(spring);
-            let run = match run_move(setup, &compensator, &payload, mv) {
+        for (k, run) in runs.into_iter().enumerate() {
+            let run = match run {
                 Ok(r) => r,
                 Err(e) => {
                     skipped.push(format!("move {k} with {} kg: {e}", p.mass));

@@ -9,7 +9,7 @@ use crate::build::{AdjustedBuild, Deviation, Robustness};
 use crate::dynamics::validate::{
     validate, validate_static, Measured, StaticMeasured, StaticValidation, Validation,
 };
-use crate::dynamics::{run_move, MoveRun};
+use crate::dynamics::{run_move, DynamicSetup, MoveRun};
 use crate::error::{Error, InputError, Warning};
 use crate::evaluate::Evaluation;
 use crate::mechanism::{Compensator, Mechanism};
@@ -18,7 +18,7 @@ use crate::platform::Payload;
 use crate::ranking::{check, check_and_rank, CheckedDesign, DynamicSummary, RankingSetup};
 use crate::search::adjuster::robustness;
 use crate::search::Assessment;
-use crate::search::{sweep, Hooks, SweepResult};
+use crate::search::{sweep, Hooks, SearchProblem, SweepResult};
 
 use super::checks::{self, review};
 use super::sides::PerSideTuning;
@@ -185,17 +185,79 @@ pub fn run_sweep(study: &Study, hooks: &Hooks) -> Result<SweepReport, Error> {
                 .and_then(|i| check(&dynamics, &study.moves, &Compensator::Ideal(i.spring)))
         },
     );
+    // What is drawn and built of the best designs: independent pieces, on both cores. Each
+    // returns what it left out; the list keeps this order whatever finished first.
+    let ((curves, run), (sheet, (retuned, band))) = rayon::join(
+        || {
+            rayon::join(
+                || residual_curves(study, &checked),
+                || rank1_simulation(study, &dynamics, &checked),
+            )
+        },
+        || {
+            rayon::join(
+                || rank1_sheet(study, &checked),
+                || {
+                    rayon::join(
+                        || rank1_retuned(study, &problem, &checked),
+                        || rank1_band(study, &checked),
+                    )
+                },
+            )
+        },
+    );
     let mut skipped = Vec::new();
-    let mut skip = |what: String, why: String| skipped.push(Skipped { what, why });
+    let ((fixed, best), rank1_run, sheet, rank1_retuned, rank1_band) = (
+        collect_piece(curves, &mut skipped),
+        collect_piece(run, &mut skipped),
+        collect_piece(sheet, &mut skipped),
+        collect_piece(retuned, &mut skipped),
+        collect_piece(band, &mut skipped),
+    );
+    Ok(SweepReport {
+        result,
+        checked,
+        ideal_dynamics,
+        fixed,
+        best,
+        rank1_run,
+        sheet,
+        rank1_band,
+        rank1_retuned,
+        warnings,
+        skipped,
+    })
+}
+
+/// A piece of a sweep's report and what it left out, and why.
+type Piece<T> = (T, Vec<Skipped>);
+
+/// Move a piece's left-out list onto `skipped`; its value.
+fn collect_piece<T>((value, left_out): Piece<T>, skipped: &mut Vec<Skipped>) -> T {
+    skipped.extend(left_out);
+    value
+}
+
+fn skipped(what: String, why: String) -> Skipped {
+    Skipped { what, why }
+}
+
+/// The design file's compensator's residual curves, and the best designs' by rank.
+type Curves = (Option<Evaluation>, Vec<(usize, Evaluation)>);
+
+/// The residual curves of the design file's compensator and of the best
+/// [`PLOTTED_DESIGNS`] ranked designs (by rank).
+fn residual_curves(study: &Study, checked: &[CheckedDesign]) -> Piece<Curves> {
+    let mut left_out = Vec::new();
     let fixed = match &study.compensator {
         None => None,
         Some(c) => match study.evaluate_spring(c.compensator.spring()) {
             Ok(e) => Some(e),
             Err(e) => {
-                skip(
+                left_out.push(skipped(
                     "the design file's compensator's residual curve".into(),
                     e.to_string(),
-                );
+                ));
                 None
             }
         },
@@ -204,39 +266,66 @@ pub fn run_sweep(study: &Study, hooks: &Hooks) -> Result<SweepReport, Error> {
     for (i, c) in checked.iter().take(PLOTTED_DESIGNS).enumerate() {
         match study.evaluate_spring(c.design.mechanism.spring()) {
             Ok(e) => best.push((i + 1, e)),
-            Err(e) => skip(format!("rank {}'s residual curve", i + 1), e.to_string()),
+            Err(e) => left_out.push(skipped(
+                format!("rank {}'s residual curve", i + 1),
+                e.to_string(),
+            )),
         }
     }
-    let rank1_run = match (checked.first(), study.moves.first()) {
-        (Some(best), Some(mv)) => {
-            let mechanism = Compensator::Real(best.design.mechanism);
-            match run_move(&dynamics, &mechanism, study.platform.tuned_payload(), mv) {
-                Ok(run) => Some(run),
-                Err(e) => {
-                    skip("rank 1's simulation".into(), e.to_string());
-                    None
-                }
-            }
-        }
-        _ => None,
+    ((fixed, best), left_out)
+}
+
+/// Rank 1's first move with the tuned payload, kept whole for its plot.
+fn rank1_simulation(
+    study: &Study,
+    dynamics: &DynamicSetup,
+    checked: &[CheckedDesign],
+) -> Piece<Option<MoveRun>> {
+    let (Some(best), Some(mv)) = (checked.first(), study.moves.first()) else {
+        return (None, Vec::new());
     };
-    let sheet = checked.first().and_then(|c| {
-        let d = &c.design;
-        let Some(part) = study.catalog.find(Some(&d.vendor), &d.part_number) else {
-            skip(
+    let mechanism = Compensator::Real(best.design.mechanism);
+    match run_move(dynamics, &mechanism, study.platform.tuned_payload(), mv) {
+        Ok(run) => (Some(run), Vec::new()),
+        Err(e) => (
+            None,
+            vec![skipped("rank 1's simulation".into(), e.to_string())],
+        ),
+    }
+}
+
+/// Rank 1's build sheet.
+fn rank1_sheet(study: &Study, checked: &[CheckedDesign]) -> Piece<Option<BuildSheet>> {
+    let Some(c) = checked.first() else {
+        return (None, Vec::new());
+    };
+    let d = &c.design;
+    let Some(part) = study.catalog.find(Some(&d.vendor), &d.part_number) else {
+        return (
+            None,
+            vec![skipped(
                 "rank 1's build sheet".into(),
                 format!("{} is not in the catalog", d.part_number),
-            );
-            return None;
-        };
-        Some(build_sheet(
-            &study.sheet_inputs(),
-            part,
-            &d.mechanism,
-            d.assessment.worst_residual_nm,
-            d.robustness.as_ref(),
-        ))
-    });
+            )],
+        );
+    };
+    let sheet = build_sheet(
+        &study.sheet_inputs(),
+        part,
+        &d.mechanism,
+        d.assessment.worst_residual_nm,
+        d.robustness.as_ref(),
+    );
+    (Some(sheet), Vec::new())
+}
+
+/// Rank 1 re-tuned for each other payload alone, and its residual curve there.
+fn rank1_retuned(
+    study: &Study,
+    problem: &SearchProblem,
+    checked: &[CheckedDesign],
+) -> Piece<Vec<Retuned>> {
+    let mut left_out = Vec::new();
     let mut rank1_retuned = Vec::new();
     if let Some(c) = checked.first() {
         let m = &c.design.mechanism;
@@ -245,10 +334,10 @@ pub fn run_sweep(study: &Study, hooks: &Hooks) -> Result<SweepReport, Error> {
             let adjuster = problem.payload_adjuster(p.mass, study.search.tuning_step_deg);
             let b = adjuster.adjust(m, &Deviation::default());
             let (Some(s), Some(built)) = (b.setting, b.mechanism) else {
-                skip(
+                left_out.push(skipped(
                     format!("rank 1 re-tuned for {} kg", p.mass),
                     "no setting in range keeps every limit".into(),
-                );
+                ));
                 continue;
             };
             match study.evaluate_spring(built.spring()) {
@@ -266,36 +355,31 @@ pub fn run_sweep(study: &Study, hooks: &Hooks) -> Result<SweepReport, Error> {
                                 .collect(),
                         }),
                 ),
-                Err(e) => skip(format!("rank 1 re-tuned for {} kg", p.mass), e.to_string()),
+                Err(e) => left_out.push(skipped(
+                    format!("rank 1 re-tuned for {} kg", p.mass),
+                    e.to_string(),
+                )),
             }
         }
     }
-    let rank1_band = checked
-        .first()
-        .and_then(|c| c.design.robustness.as_ref())
-        .and_then(|r| {
-            let band = tuned_envelope(study, r);
-            if band.is_none() {
-                skip(
-                    "rank 1's tuned band on the residual plot".into(),
-                    "no tolerance corner could be adjusted, or its statics failed".into(),
-                );
-            }
-            band
-        });
-    Ok(SweepReport {
-        result,
-        checked,
-        ideal_dynamics,
-        fixed,
-        best,
-        rank1_run,
-        sheet,
-        rank1_band,
-        rank1_retuned,
-        warnings,
-        skipped,
-    })
+    (rank1_retuned, left_out)
+}
+
+/// Rank 1's tuned band for the residual plot.
+fn rank1_band(study: &Study, checked: &[CheckedDesign]) -> Piece<Option<Vec<(f64, f64, f64)>>> {
+    let Some(r) = checked.first().and_then(|c| c.design.robustness.as_ref()) else {
+        return (None, Vec::new());
+    };
+    let band = tuned_envelope(study, r);
+    let left_out = if band.is_none() {
+        vec![skipped(
+            "rank 1's tuned band on the residual plot".into(),
+            "no tolerance corner could be adjusted, or its statics failed".into(),
+        )]
+    } else {
+        Vec::new()
+    };
+    (band, left_out)
 }
 
 /// The envelope of Γcoup over the tuned corners of `r` for the tuned payload, per pose;
