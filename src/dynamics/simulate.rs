@@ -120,7 +120,8 @@ pub struct IntegrationStats {
     pub steps_accepted: usize,
     /// Rejected steps.
     pub steps_rejected: usize,
-    /// Right-hand-side evaluations (each one loop solve).
+    /// Right-hand-side evaluations as the integrator counts them: one loop solve each, but for
+    /// the three dense-output stages of each accepted DOP853 step, not solved.
     pub rhs_evaluations: usize,
     /// Integrator restarts (pieces between breakpoints).
     pub pieces: usize,
@@ -197,10 +198,31 @@ struct LinkOde<'a> {
     /// θa − θm of the last solve: the next Newton starts from θm + this.
     offset: Cell<f64>,
     failed: &'a Cell<Option<(f64, NoConvergence)>>,
+    /// Calls since the current step began, while stepping; `None` in the integrator's
+    /// start-up.
+    calls: Cell<Option<usize>>,
+    /// From which call of a step on the calls are dense-output stages, not solved (see
+    /// [`DENSE_STAGES_FROM`]); `None` to solve every call.
+    dense_from: Option<usize>,
 }
+
+/// In `differential-equations` 0.7, an accepted DOP853 step calls the RHS for its stages 2–12
+/// (calls 0–10), at its end (call 11, the next step's first stage), then for the three extra
+/// stages of its dense output (calls 12–14), which only the crate's interpolation uses. The
+/// steps land on the output times and never interpolate: those three are not solved (a zero
+/// derivative is returned), a fifth of the loop solves. A rejected step makes calls 0–10 only.
+/// `dense_stages_are_not_needed` checks that the series is unchanged.
+const DENSE_STAGES_FROM: usize = 12;
 
 impl ODE<f64, [f64; 2]> for LinkOde<'_> {
     fn diff(&self, t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
+        if let Some(n) = self.calls.get() {
+            self.calls.set(Some(n + 1));
+            if self.dense_from.is_some_and(|from| n >= from) {
+                *dydt = [0.0, 0.0];
+                return;
+            }
+        }
         let m = self.path.exact(t);
         let theta_m = m.position;
         dydt[0] = y[1];
@@ -244,6 +266,7 @@ where
     let fail = |e: differential_equations::error::Error<f64, [f64; 2]>| {
         SimulationError::Integrator(format!("{e:?}"))
     };
+    ode.calls.set(None);
     stats.rhs_evaluations += method
         .init(ode, span.0, span.1, &y0)
         .map_err(fail)?
@@ -256,6 +279,7 @@ where
             if method.t() + method.h() > target {
                 method.set_h(target - method.t());
             }
+            ode.calls.set(Some(0));
             let evals = method.step(ode).map_err(fail)?;
             stats.rhs_evaluations += evals.function;
             if ode.failed.get().is_some() {
@@ -293,6 +317,18 @@ pub fn simulate_at(
     opts: &SimOptions,
     grid: &[f64],
 ) -> Result<Series, SimulationError> {
+    let dense_from = (opts.method == Method::Dop853).then_some(DENSE_STAGES_FROM);
+    integrate(arm, path, opts, grid, dense_from)
+}
+
+/// [`simulate_at`], the RHS calls of each step from `dense_from` on not solved.
+fn integrate(
+    arm: &Arm,
+    path: &dyn MotorPath,
+    opts: &SimOptions,
+    grid: &[f64],
+    dense_from: Option<usize>,
+) -> Result<Series, SimulationError> {
     let (t0, t_end) = (path.start(), path.end());
     let set = &opts.settings;
     if grid.first() != Some(&t0)
@@ -329,6 +365,8 @@ pub fn simulate_at(
         path,
         offset: Cell::new(offset0),
         failed: &failed,
+        calls: Cell::new(None),
+        dense_from,
     };
     let mut states: Vec<(f64, [f64; 2])> = Vec::with_capacity(grid.len());
     let mut stats = IntegrationStats::default();
@@ -419,6 +457,53 @@ pub fn simulate_at(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn dense_stages_are_not_needed() {
+        use crate::dynamics::{Move, MoveTrajectory, Profile};
+        use crate::model::Spring;
+        use crate::platform::{IdentifiedMasses, Link};
+        // The paper's arm (MODEL.md, Table 1) and spring, its move of 45° in 2 s and a hold:
+        // the series with the dense-output stages solved and with them skipped agree to
+        // rounding (the loop's warm starts differ).
+        let masses = IdentifiedMasses {
+            m_la1: 0.117,
+            m_la2: 0.032,
+            m_lg1: 0.137,
+            m_lg2: 0.080,
+            l1_ref: 0.250,
+        };
+        let link = Link::identified(2.02, 841.78, 0.27, masses);
+        let spring = Spring {
+            stiffness: 597.8,
+            l1: 0.25,
+            l_s: 0.297,
+            ..Spring::none(0.0)
+        };
+        let arm = Arm::new(&link, 9.81, 2.13, spring);
+        let mv = Move {
+            from: 180f64.to_radians(),
+            to: 135f64.to_radians(),
+            profile: Profile::Poly7 { duration: 2.0 },
+            hold: 3.0,
+        };
+        let path = MoveTrajectory::new(&mv).unwrap();
+        let opts = SimOptions::new(SimulationSettings::default());
+        let grid = output_grid(path.start(), path.end(), 0.01).unwrap();
+        let all = integrate(&arm, &path, &opts, &grid, None).unwrap();
+        let skipped = simulate_at(&arm, &path, &opts, &grid).unwrap();
+        assert_eq!(all.stats, skipped.stats);
+        assert_eq!(all.samples.len(), skipped.samples.len());
+        for (a, b) in all.samples.iter().zip(&skipped.samples) {
+            assert_eq!(a.t, b.t);
+            assert!((a.state.theta_t - b.state.theta_t).abs() < 1e-12);
+            assert!((a.theta_t_dot - b.theta_t_dot).abs() < 1e-11);
+            assert!((a.state.gamma_coup - b.state.gamma_coup).abs() < 1e-9);
+        }
+        // Every accepted step made 15 calls, 3 of them dense stages.
+        assert_eq!(all.stats.steps_rejected, 0);
+        assert!(all.stats.rhs_evaluations >= 15 * all.stats.steps_accepted);
+    }
 
     #[test]
     fn grid_ends_exactly_at_the_end() {
