@@ -571,14 +571,10 @@ impl<'a> Adjuster<'a> {
             }
             let e_c = e_opt.clamp(w.lo, w.hi);
             let i_cont = if step > 0.0 { (e0 - e_c) / step } else { 0.0 };
+            let steps = [floor_i64(i_cont), ceil_i64(i_cont)].map(|i| i.clamp(i_lo, i_hi));
+            let values = self.values_at(rows, steps.map(|i| e0 - i as f64 * step));
             let mut best: Option<(f64, i64)> = None;
-            for i in [floor_i64(i_cont), ceil_i64(i_cont)] {
-                let i = i.clamp(i_lo, i_hi);
-                // The same step twice has the same value, and is not taken again.
-                if best.is_some_and(|(_, bi)| bi == i) {
-                    continue;
-                }
-                let v = value_1d(self.objective, rows, e0 - i as f64 * step);
+            for (i, v) in steps.into_iter().zip(values) {
                 if best.is_none_or(|(bv, bi)| v < bv || (v == bv && i.abs() < bi.abs())) {
                     best = Some((v, i));
                 }
@@ -595,6 +591,27 @@ impl<'a> Adjuster<'a> {
                 });
             }
         }
+    }
+
+    /// The objective of the rows at two pre-extensions: [`value_1d`] at each, in one pass over
+    /// the rows for the worst residual (a maximum is exact, so the same values).
+    fn values_at(&self, rows: &[(f64, f64)], [e1, e2]: [f64; 2]) -> [f64; 2] {
+        if self.objective != Objective::Max || e1 == e2 {
+            let v1 = value_1d(self.objective, rows, e1);
+            let v2 = if e1 == e2 {
+                v1
+            } else {
+                value_1d(self.objective, rows, e2)
+            };
+            return [v1, v2];
+        }
+        let (mut w1, mut w2) = (0.0f64, 0.0f64);
+        for &(a, b) in rows {
+            let (r1, r2) = ((a + b * e1).abs(), (a + b * e2).abs());
+            w1 = if r1 > w1 { r1 } else { w1 };
+            w2 = if r2 > w2 { r2 } else { w2 };
+        }
+        [w1, w2]
     }
 
     /// Whether a guide setting whose builds of `group` share the geometry `at` and stiffness `k`
