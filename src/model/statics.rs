@@ -111,19 +111,11 @@ impl Arm {
 mod tests {
     use super::*;
     use crate::model::Spring;
-    use crate::platform::{IdentifiedMasses, Link};
 
     #[test]
     fn predicted_statics_agree_with_the_warm_started_sweep() {
         // The paper's link (MODEL.md, Table 1), soft enough to deflect by degrees.
-        let m = IdentifiedMasses {
-            m_la1: 0.117,
-            m_la2: 0.032,
-            m_lg1: 0.137,
-            m_lg2: 0.080,
-            l1_ref: 0.250,
-        };
-        let link = Link::identified(2.02, 841.78, 0.27, m);
+        let link = crate::platform::paper_platform().link;
         for (step, e, k) in [(5.0, 0.0, 597.8), (1.0, 0.02, 700.0), (7.0, -0.01, 300.0)] {
             let poses = PoseGrid::from_degrees(90.0, 270.0, step).sin_cos_table();
             let spring = Spring {

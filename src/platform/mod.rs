@@ -373,6 +373,40 @@ impl PoseGrid {
     }
 }
 
+/// The paper's platform (MODEL.md, Table 1) with its three payloads all weighted: for the
+/// unit tests of the layers that take a platform.
+#[cfg(test)]
+pub(crate) fn paper_platform() -> Platform {
+    let m = IdentifiedMasses {
+        m_la1: 0.117,
+        m_la2: 0.032,
+        m_lg1: 0.137,
+        m_lg2: 0.080,
+        l1_ref: 0.250,
+    };
+    Platform {
+        link: Link::identified(2.02, 841.78, 0.27, m),
+        motor: Motor {
+            gear_ratio: 100.0,
+            torque_constant: 7.4e-3,
+            inertia: 6.19,
+            viscous_friction: 2.16,
+            static_friction: 18.18,
+            peak_torque: 157.0,
+            continuous_torque: 108.0,
+        },
+        payloads: [1.83, 2.13, 2.43]
+            .into_iter()
+            .map(|mass| Payload {
+                mass,
+                tuned: mass == 2.13,
+                weight: 1.0,
+            })
+            .collect(),
+        gravity: 9.81,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -380,42 +380,9 @@ mod tests {
         assert!((rope_rigid(l1, l_s, x, crit[0]) - lo).abs() < 1e-12);
     }
 
-    /// The paper's link and payloads (MODEL.md, Table 1), all weighted.
-    fn cambera() -> Platform {
-        use crate::platform::{IdentifiedMasses, Link, Motor, Payload};
-        let m = IdentifiedMasses {
-            m_la1: 0.117,
-            m_la2: 0.032,
-            m_lg1: 0.137,
-            m_lg2: 0.080,
-            l1_ref: 0.250,
-        };
-        Platform {
-            link: Link::identified(2.02, 841.78, 0.27, m),
-            motor: Motor {
-                gear_ratio: 100.0,
-                torque_constant: 7.4e-3,
-                inertia: 6.19,
-                viscous_friction: 2.16,
-                static_friction: 18.18,
-                peak_torque: 157.0,
-                continuous_torque: 108.0,
-            },
-            payloads: [1.83, 2.13, 2.43]
-                .into_iter()
-                .map(|mass| Payload {
-                    mass,
-                    tuned: mass == 2.13,
-                    weight: 1.0,
-                })
-                .collect(),
-            gravity: 9.81,
-        }
-    }
-
     #[test]
     fn probed_values_are_the_capped_values_below_the_cap_and_at_least_it_above() {
-        let platform = cambera();
+        let platform = crate::platform::paper_platform();
         let grid = PoseGrid::from_degrees(90.0, 270.0, 5.0);
         let ev = Evaluator::new(&platform, grid, Objective::Max);
         let hot = HotPoses::default();
