@@ -462,18 +462,10 @@ mod tests {
     fn dense_stages_are_not_needed() {
         use crate::dynamics::{Move, MoveTrajectory, Profile};
         use crate::model::Spring;
-        use crate::platform::{IdentifiedMasses, Link};
         // The paper's arm (MODEL.md, Table 1) and spring, its move of 45° in 2 s and a hold:
         // the series with the dense-output stages solved and with them skipped agree to
         // rounding (the loop's warm starts differ).
-        let masses = IdentifiedMasses {
-            m_la1: 0.117,
-            m_la2: 0.032,
-            m_lg1: 0.137,
-            m_lg2: 0.080,
-            l1_ref: 0.250,
-        };
-        let link = Link::identified(2.02, 841.78, 0.27, masses);
+        let link = crate::platform::Platform::cambera2018().link;
         let spring = Spring {
             stiffness: 597.8,
             l1: 0.25,

@@ -373,38 +373,50 @@ impl PoseGrid {
     }
 }
 
-/// The paper's platform (MODEL.md, Table 1) with its three payloads all weighted: for the
-/// unit tests of the layers that take a platform.
+impl Platform {
+    /// The paper's platform (MODEL.md, Table 1): its identified link and motor, payloads of
+    /// 1.83, 2.13 (tuned) and 2.43 kg, only the tuned one weighted.
+    pub fn cambera2018() -> Platform {
+        let masses = IdentifiedMasses {
+            m_la1: 0.117,
+            m_la2: 0.032,
+            m_lg1: 0.137,
+            m_lg2: 0.080,
+            l1_ref: 0.250,
+        };
+        Platform {
+            link: Link::identified(2.02, 841.78, 0.27, masses),
+            motor: Motor {
+                gear_ratio: 100.0,
+                torque_constant: 7.4e-3,
+                inertia: 6.19,
+                viscous_friction: 2.16,
+                static_friction: 18.18,
+                peak_torque: 157.0,
+                continuous_torque: 108.0,
+            },
+            payloads: [(1.83, false), (2.13, true), (2.43, false)]
+                .into_iter()
+                .map(|(mass, tuned)| Payload {
+                    mass,
+                    tuned,
+                    weight: f64::from(u8::from(tuned)),
+                })
+                .collect(),
+            gravity: 9.81,
+        }
+    }
+}
+
+/// [`Platform::cambera2018`] with its three payloads all weighted: for the unit tests of the
+/// layers that take a platform.
 #[cfg(test)]
 pub(crate) fn paper_platform() -> Platform {
-    let m = IdentifiedMasses {
-        m_la1: 0.117,
-        m_la2: 0.032,
-        m_lg1: 0.137,
-        m_lg2: 0.080,
-        l1_ref: 0.250,
-    };
-    Platform {
-        link: Link::identified(2.02, 841.78, 0.27, m),
-        motor: Motor {
-            gear_ratio: 100.0,
-            torque_constant: 7.4e-3,
-            inertia: 6.19,
-            viscous_friction: 2.16,
-            static_friction: 18.18,
-            peak_torque: 157.0,
-            continuous_torque: 108.0,
-        },
-        payloads: [1.83, 2.13, 2.43]
-            .into_iter()
-            .map(|mass| Payload {
-                mass,
-                tuned: mass == 2.13,
-                weight: 1.0,
-            })
-            .collect(),
-        gravity: 9.81,
+    let mut p = Platform::cambera2018();
+    for payload in &mut p.payloads {
+        payload.weight = 1.0;
     }
+    p
 }
 
 #[cfg(test)]

@@ -19,7 +19,7 @@ use crate::evaluate::{
 use crate::materials::MaterialTable;
 use crate::mechanism::{Compensator, RodLimits};
 use crate::model::{Arm, Spring};
-use crate::platform::{IdentifiedMasses, Link, LinkMasses, Motor, Payload, Platform, PoseRange};
+use crate::platform::{LinkMasses, Payload, Platform, PoseRange};
 use crate::search::sector::AnchorRule;
 use crate::search::{SearchBounds, SearchConfig, SearchProblem};
 use crate::spring_life::StrengthLimits;
@@ -138,45 +138,12 @@ impl Study {
     /// The paper's platform (MODEL.md, Table 1) with the shipped search bounds, the paper's move
     /// and no compensator or catalog: a starting point for studies built in code.
     pub fn cambera2018() -> Study {
-        let payload = |mass, tuned| Payload {
-            mass,
-            tuned,
-            weight: f64::from(u8::from(tuned)),
-        };
         Study {
             name: "cambera2018".into(),
             description: String::new(),
             source: None,
             source_sha256: None,
-            platform: Platform {
-                link: Link::identified(
-                    2.02,
-                    841.78,
-                    0.27,
-                    IdentifiedMasses {
-                        m_la1: 0.117,
-                        m_la2: 0.032,
-                        m_lg1: 0.137,
-                        m_lg2: 0.080,
-                        l1_ref: 0.250,
-                    },
-                ),
-                motor: Motor {
-                    gear_ratio: 100.0,
-                    torque_constant: 7.4e-3,
-                    inertia: 6.19,
-                    viscous_friction: 2.16,
-                    static_friction: 18.18,
-                    peak_torque: 157.0,
-                    continuous_torque: 108.0,
-                },
-                payloads: vec![
-                    payload(1.83, false),
-                    payload(2.13, true),
-                    payload(2.43, false),
-                ],
-                gravity: 9.81,
-            },
+            platform: Platform::cambera2018(),
             poses: PoseRange {
                 from_deg: 90.0,
                 to_deg: 270.0,
