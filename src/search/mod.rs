@@ -52,6 +52,7 @@ pub use ideal::{ideal_design, IdealDesign};
 pub use nelder_mead::{PolishCounts, Stage, Stop, StopCounts};
 pub use objective::{Evaluator, Geometry, Objective, WeightedPayload};
 pub use outcome::{Basin, Exploration};
+pub use robust::{robustness_unless, tuned_key_cmp, TunedKey};
 pub use sensitivity::{sensitivity, Sensitivity};
 
 /// Bounds of the design search (design file `[search]`).
@@ -379,24 +380,24 @@ impl RankedDesign {
 
     /// The tuned ranking: robust designs within the strength limits first, then by tuned
     /// residual, then the search's order.
-    fn tuned_cmp(&self, other: &RankedDesign) -> Ordering {
+    pub(crate) fn tuned_cmp(&self, other: &RankedDesign) -> Ordering {
+        robust::tuned_key_cmp(self.tuned_key(), other.tuned_key()).then_with(|| self.key_cmp(other))
+    }
+
+    /// The tuned ranking's key before the search's order: (not robust and strong, corners
+    /// without a tuning, the worst tuned objective over the others; ∞ when none).
+    pub fn tuned_key(&self) -> TunedKey {
         // Fewer corners without a tuning first, then the worst tuned objective over the others.
-        let tuned = |d: &RankedDesign| {
-            d.robustness
+        let (untunable, worst) =
+            self.robustness
                 .as_ref()
                 .map_or((usize::MAX, f64::INFINITY), |r| {
                     (
                         r.untunable_corners,
                         r.tuned_residual_tunable_nm.unwrap_or(f64::INFINITY),
                     )
-                })
-        };
-        let (a, b) = (tuned(self), tuned(other));
-        (!self.robust_and_strong())
-            .cmp(&!other.robust_and_strong())
-            .then_with(|| a.0.cmp(&b.0))
-            .then_with(|| a.1.total_cmp(&b.1))
-            .then_with(|| self.key_cmp(other))
+                });
+        (!self.robust_and_strong(), untunable, worst)
     }
 
     /// Designs that pass the strength limits come first, then by objective.
@@ -774,17 +775,20 @@ pub fn sweep(
         let others = problem.other_payload_adjusters(config.coarse_step_deg);
         let how = robust::RobustSearch {
             adjuster: &coarse,
-            fine: &fine,
             corners: &corners,
             others: &others,
         };
-        designs = designs
+        let moved: Vec<(RankedDesign, Option<f64>)> = designs
             .into_par_iter()
             .map(|d| match catalog.find(Some(&d.vendor), &d.part_number) {
-                Some(part) => robust::retune(&ctx, &how, part, d),
-                None => d,
+                Some(part) => {
+                    let (d, cost) = robust::tuned(&ctx, &how, part, d);
+                    (d, Some(cost))
+                }
+                None => (d, None),
             })
             .collect();
+        designs = robust::tune_corners(&fine, &problem.tolerances, moved, config.top);
         designs.sort_by(|a, b| a.tuned_cmp(b));
         designs.truncate(config.top);
         let ys = problem.yield_settings();

@@ -7,8 +7,11 @@
 //! builder can re-tune for each payload is preferred where that costs the tuned payload little.
 
 use std::cell::Cell;
+use std::cmp::Ordering;
 
-use super::adjuster::{robustness, Adjuster, Worst};
+use rayon::prelude::*;
+
+use super::adjuster::{Adjuster, Worst};
 use super::candidate::{finish_within, mechanism, ConvexStage};
 use super::capped::{minimise_capped, CappedCost};
 use super::context::{linspace, SearchContext};
@@ -16,7 +19,7 @@ use super::nelder_mead::{simplex, Run, Stage};
 use super::objective::Geometry;
 use super::refine::{decode_within, encode_within, simplex_axes, PENALTY};
 use super::RankedDesign;
-use crate::build::Deviation;
+use crate::build::{Deviation, Robustness, Tolerances};
 use crate::catalog::SpringPart;
 use crate::mechanism::Mechanism;
 use crate::spring_life::ForceBound;
@@ -123,8 +126,6 @@ impl CappedCost for AdjustedCost<'_, '_> {
 pub(crate) struct RobustSearch<'c, 'a> {
     /// Tunes the corners inside the geometry search (a coarse pose grid).
     pub adjuster: &'c Adjuster<'a>,
-    /// Tunes the corners of the result (a finer pose grid).
-    pub fine: &'c Adjuster<'a>,
     /// The corners of the tolerance box.
     pub corners: &'c [Deviation],
     /// One adjuster per payload outside the objective (weight 0), each for that payload alone.
@@ -132,30 +133,143 @@ pub(crate) struct RobustSearch<'c, 'a> {
 }
 
 /// Move `design`'s geometry to the optimum of the tuned objective (convex stage, Nelder–Mead
-/// from the nominal optimum), assess it nominally with the actual deflection, and tune its
-/// corners on the flexible statics. The nominal design is kept when the move fails. A design
-/// within the strength limits that the move takes past one is moved again inside the window
-/// they leave (MODEL.md (S16)).
-pub(crate) fn retune(
+/// from the nominal optimum) and assess it nominally with the actual deflection; with the tuned
+/// cost it reached (∞ when the move failed: the nominal design is kept then). A design within
+/// the strength limits that the move takes past one is moved again inside the window they leave
+/// (MODEL.md (S16)). Its corners are tuned after, by [`tune_corners`].
+pub(crate) fn tuned(
     ctx: &SearchContext,
     how: &RobustSearch,
     part: &SpringPart,
     design: RankedDesign,
-) -> RankedDesign {
+) -> (RankedDesign, f64) {
     let mut moved = tuned_move(ctx, how, part, &design, &[]);
     if design.strength_violations.is_empty()
         && moved
             .as_ref()
-            .is_some_and(|m| !m.strength_violations.is_empty())
+            .is_some_and(|(m, _)| !m.strength_violations.is_empty())
     {
         let strength = super::force_bounds(ctx.problem, part);
         moved = tuned_move(ctx, how, part, &design, &strength)
-            .filter(|m| m.strength_violations.is_empty());
+            .filter(|(m, _)| m.strength_violations.is_empty());
     }
-    let mut d = moved.unwrap_or(design);
-    let r = robustness(how.fine, &d.mechanism, &ctx.problem.tolerances);
-    d.robustness = Some(r);
-    d
+    moved.unwrap_or((design, f64::INFINITY))
+}
+
+/// The tuned ranking's key before the search's order (see [`RankedDesign::tuned_key`]): not
+/// robust and strong, corners without a tuning, the worst tuned objective over the others.
+pub type TunedKey = (bool, usize, f64);
+
+/// The tuned ranking's order of two keys.
+pub fn tuned_key_cmp(a: TunedKey, b: TunedKey) -> Ordering {
+    a.0.cmp(&b.0)
+        .then_with(|| a.1.cmp(&b.1))
+        .then_with(|| a.2.total_cmp(&b.2))
+}
+
+/// The moved designs with their corners tuned on the flexible statics (`fine`), each with the
+/// tuned cost of its move (`None`: not moved, left as it is), except those shown to rank after
+/// the `top` best: exact, the `top` best and their order are those of every design tuned.
+///
+/// The `top` designs of lowest tuned cost are tuned whole first; then the others in that order,
+/// [`CUT_CHUNK`] at a time, against the cut: the key of the `top`-th best design tuned whole so
+/// far. A design's corners are tuned worst first (by the convex stage), and it is dropped once
+/// the key of its corners so far ranks after the cut: that key is at most its final one in each
+/// part (robust only while every corner so far is, the untunable corners so far, the worst
+/// tunable corner so far), so its final key ranks after the cut as well, and after the `top`
+/// designs at or before it (the cut only falls as designs are added).
+pub(crate) fn tune_corners(
+    fine: &Adjuster,
+    tolerances: &Tolerances,
+    moved: Vec<(RankedDesign, Option<f64>)>,
+    top: usize,
+) -> Vec<RankedDesign> {
+    let mut moved = moved;
+    // Stable: equal costs keep the pool's order.
+    moved.sort_by(|a, b| {
+        let c = |x: &Option<f64>| x.unwrap_or(f64::INFINITY);
+        c(&a.1).total_cmp(&c(&b.1))
+    });
+    let rest = moved.split_off(top.min(moved.len()));
+    let tune = |(mut d, cost): (RankedDesign, Option<f64>), cut: Option<TunedKey>| {
+        if cost.is_some() {
+            let strong = d.strength_violations.is_empty();
+            d.robustness = Some(robustness_unless(
+                fine,
+                &d.mechanism,
+                strong,
+                tolerances,
+                cut,
+            )?);
+        }
+        Some(d)
+    };
+    let mut designs: Vec<RankedDesign> = moved
+        .into_par_iter()
+        .filter_map(|x| tune(x, None))
+        .collect();
+    if designs.len() < top {
+        return designs;
+    }
+    // A few at a time, the cut lowered by each: which they are does not depend on the threads.
+    let mut rest = rest.into_iter();
+    loop {
+        let chunk: Vec<_> = rest.by_ref().take(CUT_CHUNK).collect();
+        if chunk.is_empty() {
+            break;
+        }
+        designs.sort_by(|a, b| a.tuned_cmp(b));
+        let cut = designs[top - 1].tuned_key();
+        designs.extend(
+            chunk
+                .into_par_iter()
+                .filter_map(|x| tune(x, Some(cut)))
+                .collect::<Vec<_>>(),
+        );
+    }
+    designs
+}
+
+/// The designs past the first `top` tuned between two updates of the cut.
+const CUT_CHUNK: usize = 4;
+
+/// `m`'s corners tuned on `fine` (as [`super::robustness`] tunes them, the same builds), `None`
+/// as soon as the tuned ranking's key of the corners tuned so far ranks after `cut` (`strong`:
+/// `m` keeps the strength limits).
+pub fn robustness_unless(
+    fine: &Adjuster,
+    m: &Mechanism,
+    strong: bool,
+    tolerances: &Tolerances,
+    cut: Option<TunedKey>,
+) -> Option<Robustness> {
+    let devs = tolerances.corners();
+    let picks = fine.proxy(m, &devs, true);
+    let value = |i: usize| picks[i].map_or(f64::INFINITY, |p| p.value);
+    let mut order: Vec<usize> = (0..devs.len()).collect();
+    // The worst corners of the convex stage first (those without a setting first): the cut is
+    // reached soonest.
+    if cut.is_some() {
+        order.sort_by(|&a, &b| value(b).total_cmp(&value(a)));
+    }
+    let mut corners: Vec<Option<_>> = (0..devs.len()).map(|_| None).collect();
+    let mut key: TunedKey = (!strong, 0, f64::NEG_INFINITY);
+    for i in order {
+        let c = fine.adjust_from(m, &devs[i], picks[i]);
+        key.0 |= !c.robust();
+        if c.tunable() {
+            key.2 = key.2.max(c.objective_nm);
+        } else {
+            key.1 += 1;
+        }
+        if cut.is_some_and(|cut| tuned_key_cmp(key, cut) == Ordering::Greater) {
+            return None;
+        }
+        corners[i] = Some(c);
+    }
+    Some(Robustness::from_corners(
+        corners.into_iter().flatten().collect(),
+    ))
 }
 
 /// Points along the nominal design's balance valley where the tuned search starts again:
@@ -172,7 +286,7 @@ fn tuned_move(
     part: &SpringPart,
     design: &RankedDesign,
     strength: &[ForceBound],
-) -> Option<RankedDesign> {
+) -> Option<(RankedDesign, f64)> {
     let config = ctx.problem.config;
     let cost = AdjustedCost {
         ctx,
@@ -208,7 +322,9 @@ fn tuned_move(
     }
     let m = cost.decode(&best.0).0?;
     let g = Geometry::of(&m);
-    finish_within(ctx, part, mechanism(ctx, part, m.count, g), strength).ok()
+    finish_within(ctx, part, mechanism(ctx, part, m.count, g), strength)
+        .ok()
+        .map(|d| (d, best.1))
 }
 
 /// The best start of the tuned search along the nominal design's balance valley whose cost is

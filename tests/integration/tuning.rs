@@ -11,7 +11,10 @@ use gravcomp::catalog::SpringPart;
 use gravcomp::io::catalog;
 use gravcomp::mechanism::{Mechanism, SpringCount, SpringRating};
 use gravcomp::model::Arm;
-use gravcomp::search::{assess, robustness, Adjuster, Evaluator, Objective, WeightedPayload};
+use gravcomp::search::{
+    assess, robustness, robustness_unless, tuned_key_cmp, Adjuster, Evaluator, Objective,
+    WeightedPayload,
+};
 use gravcomp::study::Study;
 
 /// The shipped catalog's 9654K497.
@@ -598,4 +601,38 @@ fn torques_given_with_the_sign_reversed_are_told_apart() {
     assert_eq!(w.key, "coupling_torque_nm");
     assert!(w.message.contains("sign reversed"), "{}", w.message);
     assert!(w.message.contains("towards larger θm"), "{}", w.message);
+}
+
+/// The tuned ranking's pruning of the pool (search::robustness_unless): the corners tuned worst
+/// first give the same robustness as tuned in order, and the tuning stops exactly when the
+/// design's key ranks after the cut.
+#[test]
+fn corners_tuned_against_a_cut_stop_only_past_it() {
+    let study = Study::cambera2018();
+    let m = design(part().rating);
+    let a = adjuster(&study, study.adjustment);
+    let whole = robustness(&a, &m, &study.tolerances);
+    let key = (!whole.robust, whole.untunable_corners, {
+        whole.tuned_residual_tunable_nm.expect("a tunable corner")
+    });
+    let unless = |cut| robustness_unless(&a, &m, true, &study.tolerances, cut);
+    // The same corners, settings and figures (the yield, NaN until estimated, compared as text).
+    let same = |r: Option<gravcomp::build::Robustness>| {
+        r.is_some_and(|r| format!("{r:?}") == format!("{whole:?}"))
+    };
+    assert!(same(unless(None)));
+    // At the cut itself or above it: kept, with every corner as tuned in order.
+    assert!(same(unless(Some(key))));
+    assert!(same(unless(Some((key.0, key.1, key.2 * (1.0 + 1e-9))))));
+    // Below it by a hair, or with fewer untunable corners or robust: dropped.
+    assert!(unless(Some((key.0, key.1, key.2 * (1.0 - 1e-9)))).is_none());
+    if key.1 > 0 {
+        assert!(unless(Some((key.0, key.1 - 1, f64::INFINITY))).is_none());
+    }
+    if key.0 {
+        assert!(unless(Some((false, usize::MAX, f64::INFINITY))).is_none());
+    }
+    assert!(tuned_key_cmp((false, 0, 1.0), (false, 0, 2.0)).is_lt());
+    assert!(tuned_key_cmp((false, 1, 1.0), (false, 0, 2.0)).is_gt());
+    assert!(tuned_key_cmp((true, 0, 1.0), (false, 9, 2.0)).is_gt());
 }
