@@ -208,7 +208,7 @@ pub(crate) fn tune_corners(
         .into_par_iter()
         .filter_map(|x| tune(x, None))
         .collect();
-    if designs.len() < top {
+    if top == 0 || designs.len() < top {
         return designs;
     }
     // A few at a time, the cut lowered by each: which they are does not depend on the threads.
