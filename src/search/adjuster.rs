@@ -523,7 +523,7 @@ impl<'a> Adjuster<'a> {
         let rope = rigid_rope_range_cached(base.l1, l_s, m.anchor_x, &self.poses, sines);
         spans.clear();
         spans.extend(base.members.iter().map(|b| {
-            let e0 = b.c0 - over_guide - 0.0 + b.offset;
+            let e0 = b.c0 - over_guide + b.offset;
             let w =
                 PreExtensionWindow::new(&b.rating, &self.rod, m.kind, l_s, rope, (ROOM_M, ROOM_M));
             let lo = w.lo.max(e0 - nr as f64 * step);
